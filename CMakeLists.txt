@@ -1,0 +1,88 @@
+cmake_minimum_required(VERSION 3.16)
+project(polyhedral_exploration)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE Release)
+endif()
+add_compile_options(-Wall -Wextra)
+
+find_package(catkin REQUIRED)
+find_package(Eigen3 REQUIRED NO_MODULE)
+find_package(CGAL REQUIRED)
+find_package(PNG REQUIRED)
+
+catkin_package(
+  INCLUDE_DIRS include
+  LIBRARIES ${PROJECT_NAME}_core
+  DEPENDS CGAL EIGEN3 PNG
+)
+
+include_directories(include)
+
+# ---- ROS-free core: Eigen, CGAL, libpng; never ROS ------------------------------------------------
+add_library(${PROJECT_NAME}_core
+  src/core/contribution.cpp
+  src/core/depth_image.cpp
+  src/core/depth_refit.cpp
+  src/core/grid_mesh.cpp
+  src/core/hole_triangulation.cpp
+  src/core/lzf.cpp
+  src/core/mesh_reduction.cpp
+  src/core/mesh_validation.cpp
+  src/core/pinhole_intrinsics.cpp
+  src/core/ply_io.cpp
+  src/core/polyhedron.cpp
+  src/core/rigid_pose.cpp
+  src/core/scan_grid.cpp
+  src/core/scan_to_polyhedron.cpp
+  src/core/surface_distance.cpp
+)
+target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen CGAL::CGAL PNG::PNG)
+set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
+# ---- command-line tools -----------------------------------------------------------------------------
+add_library(${PROJECT_NAME}_tools STATIC src/tools/scan_options.cpp)
+target_link_libraries(${PROJECT_NAME}_tools PUBLIC ${PROJECT_NAME}_core)
+
+add_executable(scan_to_polyhedron src/tools/scan_to_polyhedron_main.cpp)
+target_link_libraries(scan_to_polyhedron ${PROJECT_NAME}_tools)
+
+# ---- benchmarks (not tests) ----------------------------------------------------------------------
+add_executable(reduction_bench bench/reduction_bench.cpp)
+target_link_libraries(reduction_bench ${PROJECT_NAME}_tools)
+
+# ---- install ------------------------------------------------------------------------------------
+install(TARGETS ${PROJECT_NAME}_core
+  ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
+  RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
+install(TARGETS reduction_bench scan_to_polyhedron
+  RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
+install(DIRECTORY include/${PROJECT_NAME}/
+  DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+
+# ---- tests -------------------------------------------------------------------------------------
+if(CATKIN_ENABLE_TESTING)
+  # The shipped Kinect frames live beside the repository, in ../shared (resolve the workspace
+  # symlink first).
+  get_filename_component(PE_REPO_ROOT "${PROJECT_SOURCE_DIR}" REALPATH)
+  set(PE_TUM_DIR "${PE_REPO_ROOT}/../shared/data/tum/rgbd_dataset_freiburg1_xyz")
+  catkin_add_gtest(test_core
+    test/core/test_main.cpp
+    test/core/test_contribution.cpp
+    test/core/test_indexed_min_heap.cpp
+    test/core/test_hole_triangulation.cpp
+    test/core/test_grid_mesh.cpp
+    test/core/test_mesh_reduction.cpp
+    test/core/test_scan_polyhedron.cpp
+    test/core/test_io.cpp
+    test/core/test_tum_frames.cpp
+  )
+  target_link_libraries(test_core ${PROJECT_NAME}_core)
+  target_compile_definitions(test_core PRIVATE
+    PE_TUM_DIR="${PE_TUM_DIR}"
+    PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>")
+  add_dependencies(test_core scan_to_polyhedron)
+endif()

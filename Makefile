@@ -1,0 +1,51 @@
+# The two commands of the README. Both install the Debian packages they need (idempotently) and
+# build the package out of the tracked tree, in a catkin workspace under $(WS), in Release.
+SHELL := /bin/bash
+# ROS's Python is Debian's /usr/bin/python3; another python3 may come first on PATH here.
+export PATH := /usr/bin:$(PATH)
+
+WS ?= /tmp/polyhedral_exploration_ws
+OUT ?= $(CURDIR)/out
+JOBS ?= 2
+REPO := $(CURDIR)
+TUM := $(abspath $(REPO)/../shared/data/tum/rgbd_dataset_freiburg1_xyz)
+DEVEL := $(WS)/devel
+BIN := $(DEVEL)/lib/polyhedral_exploration
+
+.PHONY: deps build test demo bench format lint clean
+
+deps:
+	@bash tools/install_deps.sh
+
+build: deps
+	@mkdir -p $(WS)/src
+	@ln -sfn $(REPO) $(WS)/src/polyhedral_exploration
+	@cd $(WS) && catkin_make -DCMAKE_BUILD_TYPE=Release -j$(JOBS) > $(WS)/build.log 2>&1 \
+	  || { tail -n 60 $(WS)/build.log; echo "build failed: full log in $(WS)/build.log"; exit 1; }
+	@echo "built in $(WS) (log: $(WS)/build.log)"
+
+test: build
+	@cd $(WS) && catkin_make run_tests -j$(JOBS) > $(WS)/test.log 2>&1; \
+	  status=$$?; grep -E '^\[ *(RUN|OK|FAILED|PASSED) *\]|^\[==========\]|Failure|error:' $(WS)/test.log | grep -v '^\[ RUN' | tail -n 80; \
+	  catkin_test_results $(WS)/build/test_results || status=1; \
+	  [ $$status -eq 0 ] || { echo "tests failed: full log in $(WS)/test.log"; exit 1; }
+
+demo: build
+	@mkdir -p $(OUT)
+	@frame=$$(awk '!/^#/ {print $$2; exit}' $(TUM)/depth.txt); \
+	  echo "== scan_to_polyhedron on $$frame (a real Kinect frame of TUM freiburg1_xyz)"; \
+	  $(BIN)/scan_to_polyhedron --depth $(TUM)/$$frame --target-faces 1294 \
+	    --output $(OUT)/scan_polyhedron.ply --stats $(OUT)/scan_stats.json && \
+	  echo "wrote $(OUT)/scan_polyhedron.ply and $(OUT)/scan_stats.json"
+
+bench: build
+	@bash bench/run_reduction_bench.sh $(BIN) $(TUM) $(OUT)/bench
+
+format:
+	@clang-format -i $$(git ls-files '*.cpp' '*.h')
+
+lint:
+	@catkin_lint --strict -W2 $(WS)/src/polyhedral_exploration
+
+clean:
+	rm -rf $(WS) $(OUT)

@@ -1,0 +1,88 @@
+// Stage 3 of scan -> polyhedron: polygon reduction of the grid mesh (thesis 3.5-3.7, 5.5).
+//
+// One indexed binary heap holds every removable vertex keyed by its contribution value in metres:
+//  - interior vertices whose faces all have one type: the -m method (LSQ, centroid, plane, or the
+//    quadric error of the vertex's history);
+//  - vertices on the grid border: Latecki-Lakaemper relevance of the 3D border curve (Eq. 3.7);
+//  - vertices on a curve between two type regions (say obstacle | frontier-far): the same
+//    relevance along that curve; removing one moves the type boundary to the chord of its two
+//    curve neighbours.
+// The lowest-valued vertex is removed and its hole re-triangulated in pixel space, so the mesh
+// stays a planar triangulation of the image rectangle; new faces inherit the type of the region
+// they fill, so type regions keep their pixels except where a type-boundary curve is simplified,
+// and that change is counted against a budget. The four grid corners and junctions of three or more
+// type regions are never removed.
+//
+// The thesis reduces interior points first and boundary points afterwards with their own values;
+// since both values are in metres we keep them in one queue, so that a single limit or face
+// target governs the whole mesh.
+//
+// Order of removal. With value_band = 0 it is the thesis's: always the lowest-valued vertex, from
+// an indexed binary heap with key updates (thesis 5.5.1). That order jumps around the image, so
+// every removal misses the caches. With value_band = b > 0 (the default) all vertices within a
+// factor (1 + b) of the lowest value are removed together, in passes over the grid in vertex-id
+// order, each pass an independent set (no two removed vertices share a face); a vertex whose ring
+// changed waits for the next pass. Every removed vertex is then within (1 + b) of the lowest value
+// at its time, the limit and the face target hold exactly, and memory is swept sequentially.
+// Values at or below a micrometre count as equal in both orders.
+#pragma once
+
+#include <limits>
+#include <string>
+
+#include "polyhedral_exploration/core/contribution.h"
+#include "polyhedral_exploration/core/grid_mesh.h"
+
+namespace polyhedral_exploration {
+
+struct ReductionConfig {
+  // thesis -m: 0 LSQ (Eq. 3.3-3.6), 1 centroid (Eq. 3.1-3.2); 2 plane distance, 3 quadric error
+  // (see ContributionMethod). 3 by default: on real Kinect frames it has the lowest error at every
+  // face count the benchmark measures and is the fastest (bench/reduction_bench.py).
+  int method = 3;
+  // Metres. Stop when the lowest contribution value exceeds this (thesis Scenario 5, line 4);
+  // infinity: no limit.
+  double limit = 0.01;
+  // Stop when the grid mesh has at most this many faces (the polyhedron adds its closing faces
+  // afterwards); 0: no target.
+  int target_faces = 0;
+  // Share of the full-resolution faces that may change between the frontier and the obstacle
+  // region while type-boundary curves are simplified (a change between two kinds of frontier is
+  // free); once used up, such type-boundary vertices stay.
+  double max_type_change = 0.01;
+  // Relative width of the value bands removed together (see above); 0: exact lowest-first order.
+  double value_band = 0.3;
+
+  void validate() const;
+  ContributionMethod contributionMethod() const { return static_cast<ContributionMethod>(method); }
+};
+
+struct ReductionReport {
+  int vertices_before = 0;
+  int faces_before = 0;
+  int vertices_after = 0;
+  int faces_after = 0;
+  int removed_interior = 0;       // vertices removed inside one type region
+  int removed_border = 0;         // vertices removed along the grid border
+  int removed_type_boundary = 0;  // vertices removed along a curve between two type regions
+  int passes = 0;                 // sweeps over the grid (banded order and negligible values)
+  int budget_refused = 0;         // type-boundary removals refused: type-change budget exhausted
+  int triangulation_refused = 0;  // removals refused: the hole had no valid triangulation
+  // Contribution value (m) of the vertex that stopped the reduction; infinity if none was left.
+  double stop_value = std::numeric_limits<double>::infinity();
+  // "limit", "target_faces", "type_budget" (only type-boundary vertices were left and the
+  // type-change budget is used up) or "exhausted"
+  std::string stop_reason;
+  long type_changed_samples = 0;  // full-resolution faces moved between frontier and obstacle
+  double type_agreement = 1.0;    // share of full-resolution faces still in their region
+};
+
+// Reduces `mesh` in place. Throws std::invalid_argument on a bad configuration.
+ReductionReport reduceGridMesh(GridMesh* mesh, const ReductionConfig& config);
+
+// Share of the full-resolution faces of `mesh` whose sample lies in a current face of the same
+// region (frontier or obstacle), measured from scratch (for tests and evaluation; reduceGridMesh
+// tracks it incrementally).
+double measureTypeAgreement(const GridMesh& mesh);
+
+}  // namespace polyhedral_exploration

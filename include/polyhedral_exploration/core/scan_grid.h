@@ -1,0 +1,52 @@
+// Stage 1 of scan -> polyhedron: the cropped depth frame as a grid of camera-frame points, with
+// missing data re-projected to the frontier distance (thesis 5.4).
+#pragma once
+
+#include <cstdint>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/pinhole_intrinsics.h"
+
+namespace polyhedral_exploration {
+
+struct ScanPreparationConfig {
+  int crop = 0;  // pixels cut from every side of the frame (thesis -c)
+  double frontier_distance =
+      8.0;                  // metres; depth of re-projected missing data (thesis -f, Eq. 5.1)
+  double min_depth = 0.05;  // metres; valid depths below this count as missing
+  // Pixels. A component of missing data (4-connected) this small, not touching the frame's
+  // border, is a sensor dropout on a surface, not a view into the unknown: it is filled by
+  // interpolating its border's depths instead of becoming a frontier. 0 turns filling off.
+  int fill_holes = 64;
+
+  // Throws std::invalid_argument with the offending parameter unless the values make sense.
+  void validate() const;
+};
+
+// Every grid pixel carries a point on its pixel ray: measured points keep their depth; missing ones
+// lie at the frontier distance and are marked (thesis 5.4.2, 5.7.1). Grid pixel (col, row) is
+// pixel (col + crop, row + crop) of the original image.
+struct ScanGrid {
+  int width = 0;
+  int height = 0;
+  int crop = 0;
+  PinholeIntrinsics intrinsics;                // of the original image
+  std::vector<Eigen::Vector3f> points_camera;  // row-major, camera optical frame, metres
+  std::vector<uint8_t> missing;                // 1 where the depth was missing (a frontier point)
+  std::vector<uint8_t> filled;                 // 1 where a small hole was filled by interpolation
+  int valid_count = 0;                         // pixels with measured depth
+  int filled_count = 0;                        // pixels filled (neither measured nor missing)
+
+  int index(int col, int row) const { return row * width + col; }
+};
+
+// Crops the frame, fills small holes and re-projects the remaining missing data. Throws
+// std::invalid_argument when the intrinsics are nonsense, the crop leaves less than 2x2 pixels, or
+// no pixel has a valid depth.
+ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
+                         const ScanPreparationConfig& config);
+
+}  // namespace polyhedral_exploration

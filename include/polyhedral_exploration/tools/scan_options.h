@@ -1,0 +1,37 @@
+// The scan -> polyhedron switches shared by scan_to_polyhedron and build_map. The thesis's
+// switches keep their letters (-c crop, -o no origin, -f frontier distance in mm, -m method);
+// long options carry the parameter names of the config structs and the ROS parameters.
+#pragma once
+
+#include <getopt.h>
+
+#include <string>
+#include <vector>
+
+#include "polyhedral_exploration/core/pinhole_intrinsics.h"
+#include "polyhedral_exploration/core/scan_to_polyhedron.h"
+
+namespace polyhedral_exploration {
+
+struct ScanOptions {
+  ScanToPolyhedronConfig config;
+  PinholeIntrinsics intrinsics;  // --fx --fy --cx --cy (pixels)
+  double depth_scale = 5000.0;   // --depth-scale: PNG counts per metre
+  bool limit_given = false;
+  bool target_faces_given = false;
+
+  // Default stop rule: the contribution limit, unless only --target-faces was given.
+  void finish();
+};
+
+// getopt short options of the scan switches.
+extern const char kScanShortOptions[];
+// Appends the scan switches to a getopt_long option table (which the caller terminates).
+void appendScanLongOptions(std::vector<option>* options);
+// Applies option `code` (a getopt return value); false if it is not a scan switch. Throws
+// UsageError on a bad value.
+bool applyScanOption(int code, const char* argument, ScanOptions* options);
+// Help text of the scan switches.
+std::string scanOptionsHelp();
+
+}  // namespace polyhedral_exploration

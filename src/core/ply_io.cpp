@@ -1,0 +1,303 @@
+#include "polyhedral_exploration/core/ply_io.h"
+
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstdio>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+#include <vector>
+
+namespace polyhedral_exploration {
+namespace {
+
+std::runtime_error plyError(const std::string& path, const std::string& reason) {
+  return std::runtime_error(path + ": " + reason);
+}
+
+enum class Scalar { kInt8, kUint8, kInt16, kUint16, kInt32, kUint32, kFloat32, kFloat64, kBad };
+
+Scalar parseScalar(const std::string& name) {
+  if (name == "char" || name == "int8") return Scalar::kInt8;
+  if (name == "uchar" || name == "uint8") return Scalar::kUint8;
+  if (name == "short" || name == "int16") return Scalar::kInt16;
+  if (name == "ushort" || name == "uint16") return Scalar::kUint16;
+  if (name == "int" || name == "int32") return Scalar::kInt32;
+  if (name == "uint" || name == "uint32") return Scalar::kUint32;
+  if (name == "float" || name == "float32") return Scalar::kFloat32;
+  if (name == "double" || name == "float64") return Scalar::kFloat64;
+  return Scalar::kBad;
+}
+
+int scalarSize(Scalar s) {
+  switch (s) {
+    case Scalar::kInt8:
+    case Scalar::kUint8:
+      return 1;
+    case Scalar::kInt16:
+    case Scalar::kUint16:
+      return 2;
+    case Scalar::kInt32:
+    case Scalar::kUint32:
+    case Scalar::kFloat32:
+      return 4;
+    case Scalar::kFloat64:
+      return 8;
+    case Scalar::kBad:
+      break;
+  }
+  return 0;
+}
+
+struct Property {
+  std::string name;
+  bool is_list = false;
+  Scalar count_type = Scalar::kUint8;
+  Scalar type = Scalar::kFloat32;
+};
+
+struct Element {
+  std::string name;
+  size_t count = 0;
+  std::vector<Property> properties;
+};
+
+// Reads one scalar from a binary little-endian stream or an ascii token stream.
+class ValueReader {
+ public:
+  ValueReader(std::istream& in, bool ascii) : in_(in), ascii_(ascii) {}
+
+  double read(Scalar type) {
+    if (ascii_) {
+      double value;
+      if (!(in_ >> value)) throw std::runtime_error("ascii data ends early or is not a number");
+      return value;
+    }
+    unsigned char bytes[8];
+    const int size = scalarSize(type);
+    in_.read(reinterpret_cast<char*>(bytes), size);
+    if (in_.gcount() != size) throw std::runtime_error("binary data ends early");
+    switch (type) {
+      case Scalar::kInt8:
+        return static_cast<int8_t>(bytes[0]);
+      case Scalar::kUint8:
+        return bytes[0];
+      case Scalar::kInt16: {
+        int16_t v;
+        std::memcpy(&v, bytes, 2);
+        return v;
+      }
+      case Scalar::kUint16: {
+        uint16_t v;
+        std::memcpy(&v, bytes, 2);
+        return v;
+      }
+      case Scalar::kInt32: {
+        int32_t v;
+        std::memcpy(&v, bytes, 4);
+        return v;
+      }
+      case Scalar::kUint32: {
+        uint32_t v;
+        std::memcpy(&v, bytes, 4);
+        return v;
+      }
+      case Scalar::kFloat32: {
+        float v;
+        std::memcpy(&v, bytes, 4);
+        return v;
+      }
+      case Scalar::kFloat64: {
+        double v;
+        std::memcpy(&v, bytes, 8);
+        return v;
+      }
+      case Scalar::kBad:
+        break;
+    }
+    throw std::runtime_error("bad property type");
+  }
+
+ private:
+  std::istream& in_;
+  bool ascii_;
+};
+
+template <class T>
+void put(std::ostream& out, T value) {
+  out.write(reinterpret_cast<const char*>(&value), sizeof(T));
+}
+
+}  // namespace
+
+void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron,
+                        PlyEncoding encoding) {
+  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  {
+    std::ofstream out(temporary, std::ios::binary);
+    if (!out) throw plyError(path, std::string("cannot write: ") + std::strerror(errno));
+    const bool ascii = encoding == PlyEncoding::kAscii;
+    out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
+        << "comment polyhedral_exploration typed polyhedron\n"
+        << "comment face type: 0 obstacle, 1 frontier_far, 2 frontier_side, 3 frontier_occlusion\n"
+        << "element vertex " << polyhedron.vertexCount() << "\n"
+        << "property float x\nproperty float y\nproperty float z\n"
+        << "element face " << polyhedron.faceCount() << "\n"
+        << "property list uchar int vertex_indices\nproperty uchar type\nend_header\n";
+    if (ascii) {
+      out.precision(9);
+      for (const auto& v : polyhedron.vertices) {
+        out << static_cast<float>(v.x()) << ' ' << static_cast<float>(v.y()) << ' '
+            << static_cast<float>(v.z()) << '\n';
+      }
+      for (int f = 0; f < polyhedron.faceCount(); ++f) {
+        const auto& face = polyhedron.faces[f];
+        out << "3 " << face[0] << ' ' << face[1] << ' ' << face[2] << ' '
+            << static_cast<int>(polyhedron.face_types[f]) << '\n';
+      }
+    } else {
+      for (const auto& v : polyhedron.vertices) {
+        put(out, static_cast<float>(v.x()));
+        put(out, static_cast<float>(v.y()));
+        put(out, static_cast<float>(v.z()));
+      }
+      for (int f = 0; f < polyhedron.faceCount(); ++f) {
+        put(out, static_cast<uint8_t>(3));
+        for (int i = 0; i < 3; ++i) put(out, static_cast<int32_t>(polyhedron.faces[f][i]));
+        put(out, static_cast<uint8_t>(polyhedron.face_types[f]));
+      }
+    }
+    out.flush();
+    if (!out) {
+      std::remove(temporary.c_str());
+      throw plyError(path, "write failed (disk full?)");
+    }
+  }
+  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
+    const std::string reason = std::strerror(errno);
+    std::remove(temporary.c_str());
+    throw plyError(path, "cannot replace: " + reason);
+  }
+}
+
+Polyhedron readPolyhedronPly(const std::string& path, bool* has_types) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw plyError(path, std::strerror(errno));
+  std::string line;
+  if (!std::getline(in, line) || line.substr(0, 3) != "ply") throw plyError(path, "not a PLY file");
+  bool ascii = false;
+  std::vector<Element> elements;
+  while (true) {
+    if (!std::getline(in, line)) throw plyError(path, "PLY header has no end_header");
+    if (!line.empty() && line.back() == '\r') line.pop_back();
+    std::istringstream words(line);
+    std::string key;
+    words >> key;
+    if (key == "format") {
+      std::string format;
+      words >> format;
+      if (format == "ascii") {
+        ascii = true;
+      } else if (format != "binary_little_endian") {
+        throw plyError(path, "unsupported PLY format '" + format + "'");
+      }
+    } else if (key == "element") {
+      Element element;
+      words >> element.name >> element.count;
+      elements.push_back(element);
+    } else if (key == "property") {
+      if (elements.empty()) throw plyError(path, "PLY property before any element");
+      Property property;
+      std::string type;
+      words >> type;
+      if (type == "list") {
+        std::string count_type, item_type;
+        words >> count_type >> item_type >> property.name;
+        property.is_list = true;
+        property.count_type = parseScalar(count_type);
+        property.type = parseScalar(item_type);
+      } else {
+        property.type = parseScalar(type);
+        words >> property.name;
+      }
+      if (property.type == Scalar::kBad || property.count_type == Scalar::kBad) {
+        throw plyError(path, "unknown PLY property type in '" + line + "'");
+      }
+      elements.back().properties.push_back(property);
+    } else if (key == "end_header") {
+      break;
+    }
+  }
+  Polyhedron polyhedron;
+  bool types_seen = false;
+  ValueReader reader(in, ascii);
+  try {
+    for (const Element& element : elements) {
+      const bool is_vertex = element.name == "vertex", is_face = element.name == "face";
+      int x = -1, y = -1, z = -1, indices = -1, type = -1;
+      for (size_t p = 0; p < element.properties.size(); ++p) {
+        const std::string& name = element.properties[p].name;
+        if (name == "x") x = static_cast<int>(p);
+        if (name == "y") y = static_cast<int>(p);
+        if (name == "z") z = static_cast<int>(p);
+        if ((name == "vertex_indices" || name == "vertex_index") && element.properties[p].is_list) {
+          indices = static_cast<int>(p);
+        }
+        if (name == "type" && !element.properties[p].is_list) type = static_cast<int>(p);
+      }
+      if (is_vertex && (x < 0 || y < 0 || z < 0)) throw std::runtime_error("vertex lacks x, y, z");
+      if (is_face && indices < 0) throw std::runtime_error("face lacks vertex_indices");
+      types_seen = types_seen || (is_face && type >= 0);
+      for (size_t i = 0; i < element.count; ++i) {
+        Eigen::Vector3d point = Eigen::Vector3d::Zero();
+        std::array<int, 3> face{-1, -1, -1};
+        FaceType face_type = FaceType::kObstacle;
+        for (size_t p = 0; p < element.properties.size(); ++p) {
+          const Property& property = element.properties[p];
+          if (property.is_list) {
+            const int count = static_cast<int>(reader.read(property.count_type));
+            if (static_cast<int>(p) == indices && count != 3) {
+              throw std::runtime_error("face " + std::to_string(i) + " is not a triangle");
+            }
+            for (int c = 0; c < count; ++c) {
+              const double value = reader.read(property.type);
+              if (static_cast<int>(p) == indices) face[c] = static_cast<int>(value);
+            }
+            continue;
+          }
+          const double value = reader.read(property.type);
+          if (static_cast<int>(p) == x) point.x() = value;
+          if (static_cast<int>(p) == y) point.y() = value;
+          if (static_cast<int>(p) == z) point.z() = value;
+          if (static_cast<int>(p) == type) {
+            if (!isValidFaceTypeCode(static_cast<int>(value))) {
+              throw std::runtime_error("face " + std::to_string(i) + " has unknown type " +
+                                       std::to_string(value));
+            }
+            face_type = static_cast<FaceType>(static_cast<int>(value));
+          }
+        }
+        if (is_vertex) polyhedron.vertices.push_back(point);
+        if (is_face) {
+          polyhedron.faces.push_back(face);
+          polyhedron.face_types.push_back(face_type);
+        }
+      }
+    }
+  } catch (const std::runtime_error& error) {
+    throw plyError(path, error.what());
+  }
+  for (size_t f = 0; f < polyhedron.faces.size(); ++f) {
+    for (int index : polyhedron.faces[f]) {
+      if (index < 0 || index >= polyhedron.vertexCount()) {
+        throw plyError(path, "face " + std::to_string(f) + " refers to a missing vertex");
+      }
+    }
+  }
+  if (has_types != nullptr) *has_types = types_seen;
+  return polyhedron;
+}
+
+}  // namespace polyhedral_exploration

@@ -1,0 +1,183 @@
+#include "polyhedral_exploration/tools/scan_options.h"
+
+#include <limits>
+
+#include "polyhedral_exploration/tools/cli_parse.h"
+
+namespace polyhedral_exploration {
+namespace {
+
+enum LongOnly {
+  kFx = 1000,
+  kFy,
+  kCx,
+  kCy,
+  kDepthScale,
+  kLimit,
+  kTargetFaces,
+  kFrontierDistance,
+  kOcclusionAngle,
+  kMaxTypeChange,
+  kMinDepth,
+  kValueBand,
+  kFillHoles,
+  kOcclusionMinFaces,
+};
+
+}  // namespace
+
+const char kScanShortOptions[] = "c:of:m:";
+
+void ScanOptions::finish() {
+  if (target_faces_given && !limit_given) {
+    config.reduction.limit = std::numeric_limits<double>::infinity();
+  }
+}
+
+void appendScanLongOptions(std::vector<option>* options) {
+  const option scan[] = {
+      {"crop", required_argument, nullptr, 'c'},
+      {"no-origin", no_argument, nullptr, 'o'},
+      {"method", required_argument, nullptr, 'm'},
+      {"fx", required_argument, nullptr, kFx},
+      {"fy", required_argument, nullptr, kFy},
+      {"cx", required_argument, nullptr, kCx},
+      {"cy", required_argument, nullptr, kCy},
+      {"depth-scale", required_argument, nullptr, kDepthScale},
+      {"limit", required_argument, nullptr, kLimit},
+      {"target-faces", required_argument, nullptr, kTargetFaces},
+      {"frontier-distance", required_argument, nullptr, kFrontierDistance},
+      {"occlusion-angle", required_argument, nullptr, kOcclusionAngle},
+      {"max-type-change", required_argument, nullptr, kMaxTypeChange},
+      {"min-depth", required_argument, nullptr, kMinDepth},
+      {"value-band", required_argument, nullptr, kValueBand},
+      {"fill-holes", required_argument, nullptr, kFillHoles},
+      {"occlusion-min-faces", required_argument, nullptr, kOcclusionMinFaces},
+  };
+  options->insert(options->end(), std::begin(scan), std::end(scan));
+}
+
+bool applyScanOption(int code, const char* argument, ScanOptions* options) {
+  ScanToPolyhedronConfig& config = options->config;
+  switch (code) {
+    case 'c':
+      config.preparation.crop = parseIntOption("-c/--crop", argument);
+      return true;
+    case 'o':
+      config.connect_origin = false;
+      return true;
+    case 'f':  // the thesis's switch is in millimetres
+      config.preparation.frontier_distance = parseDoubleOption("-f", argument) / 1000.0;
+      return true;
+    case 'm':
+      config.reduction.method = parseIntOption("-m/--method", argument);
+      return true;
+    case kFx:
+      options->intrinsics.fx = parseDoubleOption("--fx", argument);
+      return true;
+    case kFy:
+      options->intrinsics.fy = parseDoubleOption("--fy", argument);
+      return true;
+    case kCx:
+      options->intrinsics.cx = parseDoubleOption("--cx", argument);
+      return true;
+    case kCy:
+      options->intrinsics.cy = parseDoubleOption("--cy", argument);
+      return true;
+    case kDepthScale:
+      options->depth_scale = parseDoubleOption("--depth-scale", argument);
+      return true;
+    case kLimit:
+      config.reduction.limit = parseDoubleOption("--limit", argument);
+      options->limit_given = true;
+      return true;
+    case kTargetFaces:
+      config.reduction.target_faces = parseIntOption("--target-faces", argument);
+      options->target_faces_given = true;
+      return true;
+    case kFrontierDistance:
+      config.preparation.frontier_distance = parseDoubleOption("--frontier-distance", argument);
+      return true;
+    case kOcclusionAngle:
+      config.typing.occlusion_angle = parseDoubleOption("--occlusion-angle", argument);
+      return true;
+    case kMaxTypeChange:
+      config.reduction.max_type_change = parseDoubleOption("--max-type-change", argument);
+      return true;
+    case kOcclusionMinFaces:
+      config.typing.occlusion_min_faces = parseIntOption("--occlusion-min-faces", argument);
+      return true;
+    case kFillHoles:
+      config.preparation.fill_holes = parseIntOption("--fill-holes", argument);
+      return true;
+    case kValueBand:
+      config.reduction.value_band = parseDoubleOption("--value-band", argument);
+      return true;
+    case kMinDepth:
+      config.preparation.min_depth = parseDoubleOption("--min-depth", argument);
+      return true;
+    default:
+      return false;
+  }
+}
+
+std::string scanOptionsHelp() {
+  const ScanOptions d;
+  const auto& c = d.config;
+  auto num = [](double x) {
+    std::string s = std::to_string(x);
+    s.erase(s.find_last_not_of('0') + 1);
+    if (!s.empty() && s.back() == '.') s.pop_back();
+    return s;
+  };
+  return "Scan switches (thesis letters; long names = ROS parameter names):\n"
+         "  -c, --crop N              pixels cut from every side (default " +
+         std::to_string(c.preparation.crop) +
+         ")\n"
+         "  -o, --no-origin           do not connect the boundary to the camera origin: output "
+         "the\n"
+         "                            open surface, not a polyhedron\n"
+         "  -f MM                     frontier distance in millimetres (default " +
+         num(c.preparation.frontier_distance * 1000) +
+         ")\n"
+         "      --frontier-distance M the same in metres\n"
+         "  -m, --method 0|1|2|3      contribution value: 0 LSQ (Eq. 3.3-3.6), 1 centroid\n"
+         "                            (Eq. 3.1-3.2), 2 plane distance, 3 quadric error (default " +
+         std::to_string(c.reduction.method) +
+         ")\n"
+         "      --limit M             stop reducing when the lowest contribution exceeds M metres\n"
+         "                            (default " +
+         num(c.reduction.limit) +
+         "; off when only --target-faces is given)\n"
+         "      --target-faces N      stop when the grid mesh has N faces (the polyhedron adds "
+         "its\n"
+         "                            closing faces)\n"
+         "      --occlusion-angle DEG faces seen more grazing than this are frontier-occlusion\n"
+         "                            (default " +
+         num(c.typing.occlusion_angle) +
+         "; 90 = off)\n"
+         "      --occlusion-min-faces N  grazing faces are frontier-occlusion only in connected\n"
+         "                            groups of at least N faces (default " +
+         std::to_string(c.typing.occlusion_min_faces) +
+         ")\n"
+         "      --max-type-change F   share of full-resolution faces whose type the reduction may\n"
+         "                            change (default " +
+         num(c.reduction.max_type_change) +
+         ")\n"
+         "      --value-band B        remove vertices within a factor 1+B of the lowest value\n"
+         "                            together, in sweeps (default " +
+         num(c.reduction.value_band) +
+         "); 0 = exact lowest-first order (the\n"
+         "                            thesis's binary heap; slower)\n"
+         "      --fill-holes N        fill missing-data components of at most N pixels (sensor\n"
+         "                            dropouts) from their border (default " +
+         std::to_string(c.preparation.fill_holes) +
+         "; 0 = off)\n"
+         "      --min-depth M         depths below this count as missing (default " +
+         num(c.preparation.min_depth) +
+         ")\n"
+         "      --fx --fy --cx --cy   pinhole intrinsics in pixels (default 525 525 319.5 239.5)\n"
+         "      --depth-scale S       depth PNG counts per metre (default 5000, TUM)\n";
+}
+
+}  // namespace polyhedral_exploration

@@ -1,0 +1,236 @@
+// Real Kinect frames (TUM freiburg1_xyz, shipped in ../shared): every polyhedron is a valid solid,
+// type regions survive, the reduction error stays bounded. And the CLI's error paths.
+#include <gtest/gtest.h>
+
+#include <sys/wait.h>
+
+#include <array>
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "../common/synthetic_depth.h"
+#include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/mesh_validation.h"
+#include "polyhedral_exploration/core/scan_to_polyhedron.h"
+#include "polyhedral_exploration/core/surface_distance.h"
+
+namespace pe = polyhedral_exploration;
+namespace fs = std::filesystem;
+
+namespace {
+
+std::vector<std::string> tumDepthFiles() {
+  std::vector<std::string> files;
+  std::ifstream list(std::string(PE_TUM_DIR) + "/depth.txt");
+  for (std::string line; std::getline(list, line);) {
+    if (line.empty() || line[0] == '#') continue;
+    std::istringstream words(line);
+    std::string stamp, name;
+    words >> stamp >> name;
+    files.push_back(std::string(PE_TUM_DIR) + "/" + name);
+  }
+  return files;
+}
+
+struct FrameCheck {
+  pe::MeshValidity validity;
+  pe::ScanPolyhedronResult result;
+  double agreement = 0.0;
+  std::string consistency;
+  pe::SurfaceDistance error;
+};
+
+FrameCheck checkFrame(const std::string& path, const pe::ScanToPolyhedronConfig& config,
+                      bool measure_error) {
+  FrameCheck check;
+  pe::ScanIntermediates intermediates;
+  check.result = pe::scanToPolyhedron(pe::readTumDepthPng(path), pe::PinholeIntrinsics(),
+                                      Eigen::Isometry3d::Identity(), config, &intermediates);
+  check.validity = pe::validateMesh(check.result.polyhedron);
+  check.agreement = pe::measureTypeAgreement(intermediates.reduced_mesh);
+  check.consistency = intermediates.reduced_mesh.checkConsistency();
+  if (measure_error) {
+    const pe::Polyhedron surface = pe::buildScanPolyhedron(intermediates.reduced_mesh, false);
+    check.error =
+        pe::pointToMeshDistance(intermediates.valid_points_camera, surface.vertices, surface.faces);
+  }
+  return check;
+}
+
+}  // namespace
+
+TEST(TumFrames, AllShippedFramesAreData) { EXPECT_EQ(tumDepthFiles().size(), 200u); }
+
+TEST(TumFrames, EveryShippedFrameBecomesAValidTypedSolid) {
+  // The ~1300-face setting of the thesis's map experiment, on all 200 frames.
+  pe::ScanToPolyhedronConfig config;
+  config.reduction.target_faces = 1294;
+  config.reduction.limit = std::numeric_limits<double>::infinity();
+  const auto files = tumDepthFiles();
+  for (size_t i = 0; i < files.size(); ++i) {
+    const FrameCheck check = checkFrame(files[i], config, i % 20 == 0);
+    const std::string name = fs::path(files[i]).filename().string();
+    ASSERT_TRUE(check.validity.isValidSolid()) << name << ": " << check.validity.describe();
+    ASSERT_EQ(check.consistency, "") << name;
+    EXPECT_GE(check.agreement, 0.99) << name;
+    EXPECT_NEAR(check.agreement, check.result.reduction.type_agreement, 1e-12) << name;
+    EXPECT_LT(check.result.polyhedron.faceCount(), 6000) << name;
+    if (i % 20 == 0) {
+      EXPECT_LT(check.error.rms_m, 0.04) << name;
+    }
+  }
+}
+
+TEST(TumFrames, OtherSettingsStayValid) {
+  const auto files = tumDepthFiles();
+  struct Setting {
+    const char* name;
+    pe::ScanToPolyhedronConfig config;
+    double max_rms_m;
+  };
+  std::vector<Setting> settings(6);
+  settings[0].name = "default limit";
+  settings[0].max_rms_m = 0.006;
+  settings[5].name = "LSQ, factor-2 bands";
+  settings[5].config.reduction.method = 0;
+  settings[5].config.reduction.value_band = 1.0;
+  settings[5].max_rms_m = 0.006;
+  settings[1].name = "centroid";
+  settings[1].config.reduction.method = 1;
+  settings[1].max_rms_m = 0.01;
+  settings[2].name = "plane";
+  settings[2].config.reduction.method = 2;
+  settings[2].max_rms_m = 0.006;
+  settings[3].name = "exact heap order, crop 40";
+  settings[3].config.reduction.value_band = 0.0;
+  settings[3].config.preparation.crop = 40;
+  settings[3].max_rms_m = 0.006;
+  settings[4].name = "20518 faces, frontier distance 3 m";
+  settings[4].config.reduction.target_faces = 20518;
+  settings[4].config.reduction.limit = std::numeric_limits<double>::infinity();
+  settings[4].config.preparation.frontier_distance = 3.0;
+  settings[4].max_rms_m = 0.006;
+  for (const auto& setting : settings) {
+    for (size_t i = 5; i < files.size(); i += 50) {
+      const FrameCheck check = checkFrame(files[i], setting.config, true);
+      const std::string what =
+          std::string(setting.name) + " " + fs::path(files[i]).filename().string();
+      EXPECT_TRUE(check.validity.isValidSolid()) << what << ": " << check.validity.describe();
+      EXPECT_EQ(check.consistency, "") << what;
+      EXPECT_GE(check.agreement, 0.99) << what;
+      EXPECT_LT(check.error.rms_m, setting.max_rms_m) << what;
+    }
+  }
+}
+
+TEST(TumFrames, TheCloudPathGivesTheSamePolyhedronAsTheDepthPath) {
+  const std::string path = tumDepthFiles()[17];
+  const pe::DepthImage depth = pe::readTumDepthPng(path);
+  const pe::PinholeIntrinsics k;
+  pe::OrganizedCloud cloud;
+  cloud.width = depth.width;
+  cloud.height = depth.height;
+  for (int v = 0; v < depth.height; ++v) {
+    for (int u = 0; u < depth.width; ++u) {
+      const float z = depth.at(u, v);
+      cloud.points_camera.push_back(std::isfinite(z) ? k.pointAtDepth(u, v, z)
+                                                     : Eigen::Vector3f::Zero());
+    }
+  }
+  const auto a = pe::scanToPolyhedron(depth, k, Eigen::Isometry3d::Identity(), {});
+  const auto b =
+      pe::scanToPolyhedron(pe::depthImageFromCloud(cloud, k), k, Eigen::Isometry3d::Identity(), {});
+  EXPECT_EQ(a.polyhedron.faces, b.polyhedron.faces);
+  EXPECT_EQ(a.polyhedron.face_types, b.polyhedron.face_types);
+}
+
+// ------------------------------------------------------------------------------------- CLI ---
+
+namespace {
+
+struct CliRun {
+  int status = -1;     // exit status, or -1 if killed by a signal
+  std::string output;  // stderr
+};
+
+CliRun runCli(const std::string& arguments) {
+  const std::string command =
+      std::string(PE_SCAN_TO_POLYHEDRON) + " " + arguments + " 2>&1 >/dev/null";
+  FILE* pipe = ::popen(command.c_str(), "r");
+  CliRun run;
+  std::array<char, 512> buffer;
+  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) run.output += buffer.data();
+  const int status = ::pclose(pipe);
+  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
+  return run;
+}
+
+int lines(const std::string& text) {
+  int count = 0;
+  for (char c : text) count += c == '\n';
+  return count;
+}
+
+}  // namespace
+
+TEST(ScanToPolyhedronCli, BadInputExitsNonZeroWithOneLine) {
+  char pattern[] = "/tmp/pe_cli_XXXXXX";
+  const std::string dir = ::mkdtemp(pattern);
+  std::ofstream(dir + "/text.png") << "hello";
+  pe::DepthImage zero;
+  zero.width = 8;
+  zero.height = 8;
+  zero.depth_m.assign(64, std::numeric_limits<float>::quiet_NaN());
+  pe::writeTumDepthPng(dir + "/empty.png", zero);
+  pe::OrganizedCloud flat;
+  flat.width = 64;
+  flat.height = 1;
+  flat.points_camera.assign(64, Eigen::Vector3f(0, 0, 1));
+  pe::writeOrganizedPcd(dir + "/flat.pcd", flat);
+  fs::copy_file(tumDepthFiles()[0], dir + "/cut.png");
+  fs::resize_file(dir + "/cut.png", 4000);
+  const std::string frame = tumDepthFiles()[0];
+  const std::vector<std::pair<std::string, int>> cases = {
+      {"--depth " + dir + "/missing.png", 1},
+      {"--depth " + dir + "/text.png", 1},
+      {"--depth " + dir + "/cut.png", 1},
+      {"--depth " + dir + "/empty.png", 1},
+      {"--pcd " + dir + "/flat.pcd", 1},
+      {"--depth " + frame + " --fx -5", 1},
+      {"--depth " + frame + " --cx 1e9", 1},
+      {"--depth " + frame + " --pose '1 2 3'", 1},
+      {"--depth " + frame + " -m 9", 1},
+      {"--depth " + frame + " -c 400", 1},
+      {"--depth " + frame + " --output /nonexistent/dir/out.ply", 1},
+      {"--depth " + frame + " --limit abc", 2},
+      {"--depth " + frame + " --bogus", 2},
+      {"", 2},
+  };
+  for (const auto& c : cases) {
+    const CliRun run = runCli(c.first);
+    EXPECT_EQ(run.status, c.second) << c.first << ": " << run.output;
+    EXPECT_EQ(lines(run.output), 1) << c.first << ": " << run.output;
+  }
+  fs::remove_all(dir);
+}
+
+TEST(ScanToPolyhedronCli, WritesAPlyAndStats) {
+  char pattern[] = "/tmp/pe_cli_XXXXXX";
+  const std::string dir = ::mkdtemp(pattern);
+  const CliRun run =
+      runCli("--depth " + tumDepthFiles()[3] + " --target-faces 1294 -f 6000 -c 4 -m 0 --output " +
+             dir + "/p.ply --stats " + dir + "/s.json --pose '1 0 0 0 0 0 1'");
+  EXPECT_EQ(run.status, 0) << run.output;
+  EXPECT_TRUE(fs::exists(dir + "/p.ply"));
+  std::ifstream stats(dir + "/s.json");
+  const std::string json((std::istreambuf_iterator<char>(stats)), std::istreambuf_iterator<char>());
+  for (const char* key : {"\"times_ms\"", "\"reduce\"", "\"faces_before\"", "\"faces_after\"",
+                          "\"error_mm\"", "\"rms\"", "\"max\"", "\"valid_solid\":true"}) {
+    EXPECT_NE(json.find(key), std::string::npos) << key;
+  }
+  fs::remove_all(dir);
+}
