@@ -23,12 +23,14 @@ include_directories(include)
 
 # ---- ROS-free core: Eigen, CGAL, libpng; never ROS ------------------------------------------------
 add_library(${PROJECT_NAME}_core
+  src/core/block_simplification.cpp
   src/core/contribution.cpp
   src/core/depth_image.cpp
   src/core/depth_refit.cpp
   src/core/grid_mesh.cpp
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
+  src/core/map_io.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
   src/core/pinhole_intrinsics.cpp
@@ -38,16 +40,22 @@ add_library(${PROJECT_NAME}_core
   src/core/scan_grid.cpp
   src/core/scan_to_polyhedron.cpp
   src/core/surface_distance.cpp
+  src/core/tum_dataset.cpp
+  src/core/typed_surface_mesh.cpp
+  src/core/world_map.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen CGAL::CGAL PNG::PNG)
 set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- command-line tools -----------------------------------------------------------------------------
-add_library(${PROJECT_NAME}_tools STATIC src/tools/scan_options.cpp)
+add_library(${PROJECT_NAME}_tools STATIC src/tools/map_options.cpp src/tools/scan_options.cpp)
 target_link_libraries(${PROJECT_NAME}_tools PUBLIC ${PROJECT_NAME}_core)
 
 add_executable(scan_to_polyhedron src/tools/scan_to_polyhedron_main.cpp)
 target_link_libraries(scan_to_polyhedron ${PROJECT_NAME}_tools)
+
+add_executable(build_map src/tools/build_map_main.cpp)
+target_link_libraries(build_map ${PROJECT_NAME}_tools)
 
 # ---- benchmarks (not tests) ----------------------------------------------------------------------
 add_executable(reduction_bench bench/reduction_bench.cpp)
@@ -58,7 +66,7 @@ install(TARGETS ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS reduction_bench scan_to_polyhedron
+install(TARGETS build_map reduction_bench scan_to_polyhedron
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -79,6 +87,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_scan_polyhedron.cpp
     test/core/test_io.cpp
     test/core/test_tum_frames.cpp
+    test/core/test_world_map.cpp
   )
   target_link_libraries(test_core ${PROJECT_NAME}_core)
   target_compile_definitions(test_core PRIVATE

@@ -37,9 +37,12 @@ demo: build
 	  $(BIN)/scan_to_polyhedron --depth $(TUM)/$$frame --target-faces 1294 \
 	    --output $(OUT)/scan_polyhedron.ply --stats $(OUT)/scan_stats.json && \
 	  echo "wrote $(OUT)/scan_polyhedron.ply and $(OUT)/scan_stats.json"
+	@echo "== build_map over the shipped frames of freiburg1_xyz (ground-truth poses)"
+	@$(BIN)/build_map $(TUM) --output $(OUT)/map.ply --stats $(OUT)/map_stats.jsonl
 
 bench: build
 	@bash bench/run_reduction_bench.sh $(BIN) $(TUM) $(OUT)/bench
+	@bash bench/run_map_bench.sh $(BIN) $(TUM) $(OUT)/map_bench
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

@@ -132,8 +132,33 @@ void put(std::ostream& out, T value) {
 
 }  // namespace
 
-void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron,
-                        PlyEncoding encoding) {
+const std::vector<int32_t>* PlyExtras::faceInts(const std::string& name) const {
+  for (const auto& entry : face_ints) {
+    if (entry.first == name) return &entry.second;
+  }
+  return nullptr;
+}
+
+const std::vector<int32_t>* PlyExtras::vertexInts(const std::string& name) const {
+  for (const auto& entry : vertex_ints) {
+    if (entry.first == name) return &entry.second;
+  }
+  return nullptr;
+}
+
+void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron, PlyEncoding encoding,
+                        const PlyExtras* extras) {
+  const PlyExtras none;
+  const PlyExtras& extra = extras != nullptr ? *extras : none;
+  for (const auto& entry : extra.vertex_ints) {
+    if (entry.second.size() != polyhedron.vertices.size())
+      throw plyError(path, "vertex property size mismatch");
+  }
+  for (const auto& entry : extra.face_ints) {
+    if (entry.second.size() != polyhedron.faces.size())
+      throw plyError(path, "face property size mismatch");
+  }
+  const char* coordinate = extra.double_precision ? "double" : "float";
   const std::string temporary = path + ".tmp." + std::to_string(::getpid());
   {
     std::ofstream out(temporary, std::ios::binary);
@@ -141,32 +166,54 @@ void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron,
     const bool ascii = encoding == PlyEncoding::kAscii;
     out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
         << "comment polyhedral_exploration typed polyhedron\n"
-        << "comment face type: 0 obstacle, 1 frontier_far, 2 frontier_side, 3 frontier_occlusion\n"
-        << "element vertex " << polyhedron.vertexCount() << "\n"
-        << "property float x\nproperty float y\nproperty float z\n"
-        << "element face " << polyhedron.faceCount() << "\n"
-        << "property list uchar int vertex_indices\nproperty uchar type\nend_header\n";
+        << "comment face type: 0 obstacle, 1 frontier_far, 2 frontier_side, 3 frontier_occlusion, "
+           "4 block_boundary (internal wall of a map block)\n";
+    for (const auto& comment : extra.comments) out << "comment " << comment << "\n";
+    out << "element vertex " << polyhedron.vertexCount() << "\n"
+        << "property " << coordinate << " x\nproperty " << coordinate << " y\nproperty "
+        << coordinate << " z\n";
+    for (const auto& entry : extra.vertex_ints) out << "property int " << entry.first << "\n";
+    out << "element face " << polyhedron.faceCount() << "\n"
+        << "property list uchar int vertex_indices\nproperty uchar type\n";
+    for (const auto& entry : extra.face_ints) out << "property int " << entry.first << "\n";
+    out << "end_header\n";
     if (ascii) {
-      out.precision(9);
-      for (const auto& v : polyhedron.vertices) {
-        out << static_cast<float>(v.x()) << ' ' << static_cast<float>(v.y()) << ' '
-            << static_cast<float>(v.z()) << '\n';
+      out.precision(extra.double_precision ? 17 : 9);
+      for (int i = 0; i < polyhedron.vertexCount(); ++i) {
+        const auto& v = polyhedron.vertices[i];
+        if (extra.double_precision) {
+          out << v.x() << ' ' << v.y() << ' ' << v.z();
+        } else {
+          out << static_cast<float>(v.x()) << ' ' << static_cast<float>(v.y()) << ' '
+              << static_cast<float>(v.z());
+        }
+        for (const auto& entry : extra.vertex_ints) out << ' ' << entry.second[i];
+        out << '\n';
       }
       for (int f = 0; f < polyhedron.faceCount(); ++f) {
         const auto& face = polyhedron.faces[f];
         out << "3 " << face[0] << ' ' << face[1] << ' ' << face[2] << ' '
-            << static_cast<int>(polyhedron.face_types[f]) << '\n';
+            << static_cast<int>(polyhedron.face_types[f]);
+        for (const auto& entry : extra.face_ints) out << ' ' << entry.second[f];
+        out << '\n';
       }
     } else {
-      for (const auto& v : polyhedron.vertices) {
-        put(out, static_cast<float>(v.x()));
-        put(out, static_cast<float>(v.y()));
-        put(out, static_cast<float>(v.z()));
+      for (int i = 0; i < polyhedron.vertexCount(); ++i) {
+        const auto& v = polyhedron.vertices[i];
+        for (int axis = 0; axis < 3; ++axis) {
+          if (extra.double_precision) {
+            put(out, v[axis]);
+          } else {
+            put(out, static_cast<float>(v[axis]));
+          }
+        }
+        for (const auto& entry : extra.vertex_ints) put(out, entry.second[i]);
       }
       for (int f = 0; f < polyhedron.faceCount(); ++f) {
         put(out, static_cast<uint8_t>(3));
         for (int i = 0; i < 3; ++i) put(out, static_cast<int32_t>(polyhedron.faces[f][i]));
         put(out, static_cast<uint8_t>(polyhedron.face_types[f]));
+        for (const auto& entry : extra.face_ints) put(out, entry.second[f]);
       }
     }
     out.flush();
@@ -182,13 +229,14 @@ void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron,
   }
 }
 
-Polyhedron readPolyhedronPly(const std::string& path, bool* has_types) {
+Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras* extras) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw plyError(path, std::strerror(errno));
   std::string line;
   if (!std::getline(in, line) || line.substr(0, 3) != "ply") throw plyError(path, "not a PLY file");
   bool ascii = false;
   std::vector<Element> elements;
+  std::vector<std::string> comments;
   while (true) {
     if (!std::getline(in, line)) throw plyError(path, "PLY header has no end_header");
     if (!line.empty() && line.back() == '\r') line.pop_back();
@@ -226,6 +274,8 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types) {
         throw plyError(path, "unknown PLY property type in '" + line + "'");
       }
       elements.back().properties.push_back(property);
+    } else if (key == "comment") {
+      comments.push_back(line.size() > 8 ? line.substr(8) : "");
     } else if (key == "end_header") {
       break;
     }
@@ -248,6 +298,23 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types) {
         if (name == "type" && !element.properties[p].is_list) type = static_cast<int>(p);
       }
       if (is_vertex && (x < 0 || y < 0 || z < 0)) throw std::runtime_error("vertex lacks x, y, z");
+      // Other scalar properties of vertices and faces, kept for the caller.
+      std::vector<int> extra_of(element.properties.size(), -1);
+      auto* extra_list = extras == nullptr ? nullptr
+                                           : (is_vertex ? &extras->vertex_ints
+                                                        : (is_face ? &extras->face_ints : nullptr));
+      if (extra_list != nullptr) {
+        for (size_t p = 0; p < element.properties.size(); ++p) {
+          const auto& property = element.properties[p];
+          const bool known = static_cast<int>(p) == x || static_cast<int>(p) == y ||
+                             static_cast<int>(p) == z || static_cast<int>(p) == indices ||
+                             static_cast<int>(p) == type;
+          if (property.is_list || known) continue;
+          extra_of[p] = static_cast<int>(extra_list->size());
+          extra_list->emplace_back(property.name, std::vector<int32_t>());
+          extra_list->back().second.reserve(element.count);
+        }
+      }
       if (is_face && indices < 0) throw std::runtime_error("face lacks vertex_indices");
       types_seen = types_seen || (is_face && type >= 0);
       for (size_t i = 0; i < element.count; ++i) {
@@ -268,6 +335,8 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types) {
             continue;
           }
           const double value = reader.read(property.type);
+          if (extra_of[p] >= 0)
+            (*extra_list)[extra_of[p]].second.push_back(static_cast<int32_t>(value));
           if (static_cast<int>(p) == x) point.x() = value;
           if (static_cast<int>(p) == y) point.y() = value;
           if (static_cast<int>(p) == z) point.z() = value;
@@ -297,6 +366,7 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types) {
     }
   }
   if (has_types != nullptr) *has_types = types_seen;
+  if (extras != nullptr) extras->comments = comments;
   return polyhedron;
 }
 

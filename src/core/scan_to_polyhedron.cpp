@@ -1,25 +1,10 @@
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 
-#include <chrono>
 #include <utility>
 
+#include "polyhedral_exploration/core/stage_clock.h"
+
 namespace polyhedral_exploration {
-namespace {
-
-class StageClock {
- public:
-  double lapMs() {
-    const auto now = std::chrono::steady_clock::now();
-    const double ms = std::chrono::duration<double, std::milli>(now - last_).count();
-    last_ = now;
-    return ms;
-  }
-
- private:
-  std::chrono::steady_clock::time_point last_ = std::chrono::steady_clock::now();
-};
-
-}  // namespace
 
 void ScanToPolyhedronConfig::validate() const {
   preparation.validate();

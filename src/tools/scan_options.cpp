@@ -28,7 +28,11 @@ enum LongOnly {
 
 const char kScanShortOptions[] = "c:of:m:";
 
-void ScanOptions::finish() {
+void ScanOptions::finish(int default_target_faces) {
+  if (!target_faces_given && !limit_given && default_target_faces > 0) {
+    config.reduction.target_faces = default_target_faces;
+    target_faces_given = true;
+  }
   if (target_faces_given && !limit_given) {
     config.reduction.limit = std::numeric_limits<double>::infinity();
   }
@@ -68,6 +72,7 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
       return true;
     case 'f':  // the thesis's switch is in millimetres
       config.preparation.frontier_distance = parseDoubleOption("-f", argument) / 1000.0;
+      options->frontier_distance_given = true;
       return true;
     case 'm':
       config.reduction.method = parseIntOption("-m/--method", argument);
@@ -97,6 +102,7 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
       return true;
     case kFrontierDistance:
       config.preparation.frontier_distance = parseDoubleOption("--frontier-distance", argument);
+      options->frontier_distance_given = true;
       return true;
     case kOcclusionAngle:
       config.typing.occlusion_angle = parseDoubleOption("--occlusion-angle", argument);

@@ -19,9 +19,11 @@ struct ScanOptions {
   double depth_scale = 5000.0;   // --depth-scale: PNG counts per metre
   bool limit_given = false;
   bool target_faces_given = false;
+  bool frontier_distance_given = false;  // -f or --frontier-distance
 
-  // Default stop rule: the contribution limit, unless only --target-faces was given.
-  void finish();
+  // Default stop rule: the contribution limit, unless only --target-faces was given; a tool may
+  // default to a face target instead (default_target_faces > 0) when neither was given.
+  void finish(int default_target_faces = 0);
 };
 
 // getopt short options of the scan switches.

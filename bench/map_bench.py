@@ -1,0 +1,176 @@
+"""World-map benchmark: per-frame union and simplification time against map size over a TUM
+sequence, and the same unions done side by side by manifold3d (PyPI) in the same run.
+
+Runs `build_map` over the sequence (stats per frame, every unioned scan polyhedron saved), then
+unions the same scan polyhedra, in the same order, with manifold3d into one whole-world mesh
+(its natural use: no blocks), timing each union, and once more followed by manifold3d's own
+simplify() at our obstacle tolerance. Writes results.json, results.md and map_bench.png (map faces
+and time per frame) to the output folder and prints the table.
+
+Not a test: timings come from a shared machine; compare within one run, as ratios.
+"""
+import argparse
+import json
+import os
+import statistics
+import subprocess
+import sys
+import time
+
+import numpy as np
+
+
+def parse_args():
+    p = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    p.add_argument("--bin", required=True, help="folder holding the build_map executable")
+    p.add_argument("--tum", required=True, help="TUM folder (depth.txt, groundtruth.txt, depth/*.png)")
+    p.add_argument("--out", required=True, help="output folder")
+    p.add_argument("--max-frames", type=int, default=0, help="frames to use (default all)")
+    p.add_argument("--tolerance", type=float, default=0.01, help="manifold3d simplify() tolerance, metres")
+    return p.parse_args()
+
+
+def read_ply(path):
+    """Vertices (float64) and triangles of a binary little-endian typed polyhedron PLY."""
+    with open(path, "rb") as f:
+        vertex_props, counts, current = [], {}, None
+        while True:
+            line = f.readline().decode().strip()
+            if line.startswith("element"):
+                _, current, n = line.split()
+                counts[current] = int(n)
+            elif line.startswith("property") and current == "vertex":
+                vertex_props.append(line.split()[1])
+            elif line == "end_header":
+                break
+        vtype = {"float": "<f4", "double": "<f8", "int": "<i4"}
+        vdt = np.dtype([("p%d" % i, vtype[t]) for i, t in enumerate(vertex_props)])
+        v = np.frombuffer(f.read(counts["vertex"] * vdt.itemsize), dtype=vdt)
+        xyz = np.stack([v["p0"], v["p1"], v["p2"]], axis=1).astype(np.float64)
+        fdt = np.dtype([("n", "u1"), ("i", "<i4", 3), ("t", "u1")])
+        faces = np.frombuffer(f.read(counts["face"] * fdt.itemsize), dtype=fdt)
+        return xyz, faces["i"].astype(np.uint32)
+
+
+def manifold_unions(scan_paths, tolerance):
+    import manifold3d
+
+    rows = []
+    for simplify in (False, True):
+        world = None
+        for path in scan_paths:
+            xyz, tris = read_ply(path)
+            mesh = manifold3d.Mesh(vert_properties=np.ascontiguousarray(xyz, dtype=np.float32), tri_verts=tris)
+            scan = manifold3d.Manifold(mesh)
+            start = time.perf_counter()
+            world = scan if world is None else world + scan
+            if simplify:
+                world = world.simplify(tolerance)
+            faces = world.num_tri()  # forces the lazy boolean
+            ms = 1000.0 * (time.perf_counter() - start)
+            rows.append({"scan": os.path.basename(path), "simplify": simplify, "ms": ms, "faces": faces,
+                         "status": str(world.status())})
+    return rows
+
+
+def main():
+    args = parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    scans_dir = os.path.join(args.out, "scans")
+    os.makedirs(scans_dir, exist_ok=True)
+    for name in os.listdir(scans_dir):
+        os.remove(os.path.join(scans_dir, name))
+    stats_path = os.path.join(args.out, "stats.jsonl")
+    command = [os.path.join(args.bin, "build_map"), args.tum, "--output", os.path.join(args.out, "map.ply"),
+               "--stats", stats_path, "--save-scans", scans_dir]
+    if args.max_frames:
+        command += ["--max-frames", str(args.max_frames)]
+    print(" ".join(command), file=sys.stderr)
+    summary = subprocess.run(command, check=True, stdout=subprocess.PIPE, text=True).stdout
+    print(summary, file=sys.stderr)
+    frames = [json.loads(line) for line in open(stats_path)]
+    ours = [f for f in frames if "map_faces" in f]
+    keyframes = [f for f in ours if f["keyframe"]]
+    scan_paths = sorted(os.path.join(scans_dir, n) for n in os.listdir(scans_dir))
+    peer = manifold_unions(scan_paths, args.tolerance)
+
+    def med(values):
+        return statistics.median(values) if values else float("nan")
+
+    per_frame = [f["union_ms"] + f["simplify_ms"] for f in ours]
+    per_key = [f["union_ms"] + f["simplify_ms"] for f in keyframes]
+    faces_at = lambda n: ours[min(n, len(ours)) - 1]["map_faces"]
+    peer_plain = [r for r in peer if not r["simplify"]]
+    peer_simpl = [r for r in peer if r["simplify"]]
+    result = {
+        "frames": len(frames),
+        "keyframes": len(keyframes),
+        "failed_unions": sum(1 for f in ours if not f["union_status"].startswith("ok")),
+        "ours_median_ms_per_frame": med(per_frame),
+        "ours_median_ms_per_keyframe": med(per_key),
+        "ours_median_ms_frames_20_50": med(per_frame[20:50]),
+        "ours_median_ms_frames_150_200": med(per_frame[150:200]),
+        "ours_median_ms_keyframes_first_half": med(per_key[: len(per_key) // 2]),
+        "ours_median_ms_keyframes_second_half": med(per_key[len(per_key) // 2:]),
+        "ours_map_faces_after_20": faces_at(20),
+        "ours_map_faces_final": ours[-1]["map_faces"] if ours else 0,
+        "manifold3d_median_ms_per_keyframe": med([r["ms"] for r in peer_plain]),
+        "manifold3d_final_faces": peer_plain[-1]["faces"] if peer_plain else 0,
+        "manifold3d_simplify_median_ms_per_keyframe": med([r["ms"] for r in peer_simpl]),
+        "manifold3d_simplify_final_faces": peer_simpl[-1]["faces"] if peer_simpl else 0,
+        "build_map_summary": summary.strip().splitlines(),
+        "peer_rows": peer,
+    }
+    if result["ours_median_ms_per_keyframe"] > 0:
+        result["manifold3d_over_ours_keyframe_time"] = (result["manifold3d_median_ms_per_keyframe"] /
+                                                        result["ours_median_ms_per_keyframe"])
+    with open(os.path.join(args.out, "results.json"), "w") as f:
+        json.dump(result, f, indent=1)
+
+    table = ["| method | median ms / keyframe union | faces at the end |", "|---|---:|---:|",
+             "| ours (blocks, corefinement, re-simplified) | %.0f | %d |" % (result["ours_median_ms_per_keyframe"],
+                                                                           result["ours_map_faces_final"]),
+             "| manifold3d union | %.0f | %d |" % (result["manifold3d_median_ms_per_keyframe"],
+                                                 result["manifold3d_final_faces"]),
+             "| manifold3d union + simplify(%g) | %.0f | %d |" % (args.tolerance,
+                                                                 result["manifold3d_simplify_median_ms_per_keyframe"],
+                                                                 result["manifold3d_simplify_final_faces"]),
+             "",
+             "frames %d, keyframes %d, failed unions %d; ours per frame (all frames): median %.1f ms, "
+             "frames 20-50 %.1f ms, 150-200 %.1f ms; map faces after 20 frames %d, at the end %d" % (
+                 result["frames"], result["keyframes"], result["failed_unions"], result["ours_median_ms_per_frame"],
+                 result["ours_median_ms_frames_20_50"], result["ours_median_ms_frames_150_200"],
+                 result["ours_map_faces_after_20"], result["ours_map_faces_final"])]
+    with open(os.path.join(args.out, "results.md"), "w") as f:
+        f.write("\n".join(table) + "\n")
+
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
+    index = [f["frame"] for f in ours]
+    top.plot(index, [f["map_faces"] for f in ours], label="ours: map faces")
+    key_index = [f["frame"] for f in keyframes]
+    if len(peer_plain) == len(key_index):
+        top.plot(key_index, [r["faces"] for r in peer_plain], "o-", label="manifold3d: map faces")
+        top.plot(key_index, [r["faces"] for r in peer_simpl], "s-", label="manifold3d + simplify: map faces")
+    top.set_ylabel("faces")
+    top.legend()
+    bottom.plot(index, per_frame, label="ours: union + simplify (ms)")
+    if len(peer_plain) == len(key_index):
+        bottom.plot(key_index, [r["ms"] for r in peer_plain], "o", label="manifold3d union (ms)")
+    bottom.set_xlabel("frame")
+    bottom.set_ylabel("ms")
+    bottom.legend()
+    fig.tight_layout()
+    plot_path = os.path.join(args.out, "map_bench.png")
+    fig.savefig(plot_path, dpi=90)
+    print(json.dumps({k: v for k, v in result.items() if k != "peer_rows"}, indent=1))
+    print("\n".join(table))
+    print("plot: " + plot_path)
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,28 @@
+// TUM RGB-D benchmark folders: depth frames associated with ground-truth poses.
+#pragma once
+
+#include <string>
+#include <vector>
+
+#include <Eigen/Geometry>
+
+namespace polyhedral_exploration {
+
+struct TumFrame {
+  double stamp = 0.0;      // depth timestamp, Unix seconds
+  std::string depth_path;  // absolute or relative to the working directory
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  // optical frame
+  double pose_offset_s = 0.0;  // |depth stamp - ground-truth stamp|
+};
+
+struct TumSequence {
+  std::vector<TumFrame> frames;  // depth frames with a pose, in time order
+  int frames_without_pose = 0;   // depth frames with no ground truth within the tolerance
+};
+
+// Reads depth.txt and groundtruth.txt of `folder` and gives every depth frame the ground-truth
+// pose nearest in time, if within max_offset_s (0.02 s, as the benchmark's associate.py). Throws
+// std::runtime_error with the file and reason.
+TumSequence readTumSequence(const std::string& folder, double max_offset_s = 0.02);
+
+}  // namespace polyhedral_exploration

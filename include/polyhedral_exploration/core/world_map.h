@@ -1,0 +1,153 @@
+// The world map (thesis chapter 2, 4.2.3, 5.6): the union of all observed free space, whose
+// boundary faces are obstacles (observed surface) or frontiers (known free space meeting the
+// unknown).
+//
+// The map is split into cubic blocks; each block holds a closed polyhedron, its share of the free
+// space (free space within the block's cube), as a CGAL Surface_mesh with a type per face. Faces on
+// a block's walls, where the free space continues into the neighbouring block, are typed
+// kBlockBoundary. A scan touches only the blocks it reaches, so the cost of integrating it depends
+// on what it touches, not on the size of the map.
+//
+// integrate(scan) for every block the scan reaches: intersects the scan with the block's cube,
+// unions the piece into the block with PMP::corefine_and_compute_union (types carried by a
+// corefinement visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of
+// the two operands coincide, obstacle beats frontier beats block wall), checks the result (closed,
+// manifold, free of self-intersections; on failure the union is redone with exact constructions),
+// and re-simplifies it by edge collapse within simplify_tolerance of the union, never moving a
+// vertex of a type boundary or a block wall. All blocks change together or none does: a scan that
+// fails anywhere leaves the map exactly as it was and is reported with the reason.
+#pragma once
+
+#include <cstdint>
+#include <map>
+#include <memory>
+#include <string>
+
+#include <vector>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "polyhedral_exploration/core/polyhedron.h"
+#include "polyhedral_exploration/core/typed_surface_mesh.h"
+
+namespace polyhedral_exploration {
+
+struct WorldMapConfig {
+  double block_size = 4.0;           // metres, edge of the cubic blocks (aligned to the origin)
+  double simplify_tolerance = 0.01;  // metres; distance the re-simplification may move obstacles
+  // Metres; the same for the rest: frontier and block-wall faces away from any obstacle. They bound
+  // the unknown, mostly at the frontier distance (metres away), where the far caps of successive
+  // views meet in creases that a centimetre bound would keep forever.
+  double frontier_simplify_tolerance = 0.05;
+  // Metres: each scan is shrunk towards its sensor by this much before the union (vertices slide
+  // along their rays, so the scan stays star-shaped). Free space that repeated observations agree
+  // on is then already in the map, the union leaves it alone, and the map stops growing from sensor
+  // noise; the cost is a margin of this size in front of every obstacle, which is conservative.
+  double scan_erosion = 0.0;
+  // Metres: the far frontier of each scan (missing data re-projected to the frontier distance) is
+  // pulled in towards the sensor by this much more. Successive views put their far caps metres
+  // away within centimetres of each other, crossing at grazing angles; pulled in, a new cap lies
+  // inside the caps already mapped wherever the view adds less than this, and the union leaves them
+  // alone instead of cutting a web of creases into the far frontier. Conservative: the frontier
+  // sits this much nearer, in space nothing was measured in.
+  double far_frontier_erosion = 0.3;
+  // Metres: a block is updated only where the scan extends its free space by more than this. Scans
+  // reduced to ~1300 faces deviate from the true surface by centimetres, and the union of many of
+  // them would grow by the envelope of those deviations with every frame; below this tolerance a
+  // scan says nothing new. 0: every scan is unioned wherever it reaches.
+  double change_tolerance = 0.05;
+  // Square metres: ... and only where the scan surface beyond change_tolerance covers at least this
+  // much of the block (thin spikes of flickering missing data and noise tails stay out).
+  double min_change_area = 0.02;
+  // A scan is unioned only from a new view: its sensor at least keyframe_distance (metres) or
+  // keyframe_angle (degrees) away from every view unioned so far. Frames from (nearly) the same
+  // view add only their noise; unioning them grows the map by slivers along every nearly coincident
+  // surface. 0 and 0: every scan is unioned.
+  double keyframe_distance = 0.10;
+  double keyframe_angle = 10.0;
+  // Failed unions are retried with the scan shrunk towards the sensor by a little more (1, 3, 9,
+  // 27, 81 mm): the failures come from near-coincident surfaces, which a perturbation separates.
+  int union_retries = 5;
+
+  void validate() const;
+};
+
+struct BlockKey {
+  int32_t x = 0, y = 0, z = 0;
+  bool operator<(const BlockKey& o) const {
+    return x != o.x ? x < o.x : (y != o.y ? y < o.y : z < o.z);
+  }
+  bool operator==(const BlockKey& o) const { return x == o.x && y == o.y && z == o.z; }
+};
+
+// Wall-clock milliseconds of one integration, per stage, and what happened.
+struct IntegrationReport {
+  bool ok = false;
+  // "ok"; "ok: no new view (...)" when the keyframe rule skipped the scan; else why the scan was
+  // rejected (the map is then unchanged).
+  std::string status;
+  bool keyframe = false;            // the scan was unioned
+  int blocks_touched = 0;           // blocks the scan reaches
+  int blocks_changed = 0;           // of them, blocks whose polyhedron changed
+  int retries = 0;                  // unions redone with a perturbed scan
+  int simplifications_dropped = 0;  // re-simplifications discarded because they broke validity
+  int frozen_regions = 0;           // places the re-simplification left alone to keep blocks valid
+  int exact_operations = 0;         // booleans redone with exact constructions
+  double clip_ms = 0.0;             // scan pieces per block
+  double union_ms = 0.0;            // corefinement unions
+  double simplify_ms = 0.0;         // re-simplification
+  double validate_ms = 0.0;         // closed, manifold, self-intersection checks
+  double total_ms() const { return clip_ms + union_ms + simplify_ms + validate_ms; }
+};
+
+struct MapStats {
+  int blocks = 0;
+  int faces = 0;  // block walls included
+  int vertices = 0;
+  size_t bytes = 0;
+  double obstacle_area_m2 = 0.0;
+  double frontier_area_m2 = 0.0;
+  double volume_m3 = 0.0;  // of the known free space
+};
+
+class WorldMap {
+ public:
+  explicit WorldMap(const WorldMapConfig& config = WorldMapConfig());
+
+  // Unions a closed, outward-oriented scan polyhedron (world frame) taken from sensor pose
+  // T_world_sensor into the map (subject to the keyframe rule). Never throws for bad input: the
+  // report says why it was refused.
+  IntegrationReport integrate(const Polyhedron& scan_world,
+                              const Eigen::Isometry3d& T_world_sensor);
+
+  // Counts and memory only (cheap: no areas or volume).
+  MapStats size() const;
+  MapStats stats() const;
+  // The obstacle and frontier faces of all blocks (block walls left out), world frame.
+  Polyhedron surface() const;
+  const std::map<BlockKey, SurfaceMesh>& blocks() const { return blocks_; }
+  const WorldMapConfig& config() const { return config_; }
+  bool empty() const { return blocks_.empty(); }
+
+  // The sensor poses of the scans unioned so far (the keyframe rule compares against them).
+  const std::vector<Eigen::Isometry3d>& keyframes() const { return keyframes_; }
+
+  // Replaces the content (used by the map loader); every mesh must be a valid closed block.
+  void restore(std::map<BlockKey, SurfaceMesh> blocks, std::vector<Eigen::Isometry3d> keyframes) {
+    blocks_ = std::move(blocks);
+    keyframes_ = std::move(keyframes);
+    indices_.clear();
+  }
+
+ private:
+  struct BlockIndex;  // AABB tree and inside test of a block, built when first needed
+  const BlockIndex& indexOf(const BlockKey& key) const;
+
+  WorldMapConfig config_;
+  std::map<BlockKey, SurfaceMesh> blocks_;
+  std::vector<Eigen::Isometry3d> keyframes_;
+  mutable std::map<BlockKey, std::shared_ptr<BlockIndex>> indices_;
+};
+
+}  // namespace polyhedral_exploration

@@ -1,0 +1,342 @@
+#include "polyhedral_exploration/core/block_simplification.h"
+
+#include <CGAL/Surface_mesh_simplification/Edge_collapse_visitor_base.h>
+#include <CGAL/Surface_mesh_simplification/edge_collapse.h>
+
+#include <algorithm>
+#include <array>
+#include <cmath>
+#include <vector>
+
+#include "polyhedral_exploration/core/vertex_quadric.h"
+
+namespace polyhedral_exploration {
+namespace {
+
+namespace SMS = CGAL::Surface_mesh_simplification;
+template <class Point>
+Eigen::Vector3f toVector(const Point& p) {
+  return Eigen::Vector3f(static_cast<float>(CGAL::to_double(p.x())),
+                         static_cast<float>(CGAL::to_double(p.y())),
+                         static_cast<float>(CGAL::to_double(p.z())));
+}
+
+// What the simplification must keep, read off the mesh as it is now.
+template <class Mesh>
+struct Constraints {
+  using Vertex = typename Mesh::Vertex_index;
+  using Halfedge = typename Mesh::Halfedge_index;
+  const Mesh* mesh;
+  typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> types;
+  double planes[6];  // xmin, xmax, ymin, ymax, zmin, zmax
+
+  // Bit k set: the vertex lies exactly on wall plane k of the cube (exact comparison).
+  int wallMask(Vertex v) const {
+    const auto& p = mesh->point(v);
+    int mask = 0;
+    for (int axis = 0; axis < 3; ++axis) {
+      if (p[axis] == planes[2 * axis]) mask |= 1 << (2 * axis);
+      if (p[axis] == planes[2 * axis + 1]) mask |= 1 << (2 * axis + 1);
+    }
+    return mask;
+  }
+  // Region class: obstacle, frontier (its kinds may trade), block wall.
+  static int regionOf(uint8_t type) {
+    const FaceType t = static_cast<FaceType>(type);
+    return t == FaceType::kObstacle ? 0 : (t == FaceType::kBlockBoundary ? 2 : 1);
+  }
+  bool typeBoundary(Halfedge h) const {
+    return regionOf(types[mesh->face(h)]) != regionOf(types[mesh->face(mesh->opposite(h))]);
+  }
+  int typeBoundaryEdges(Vertex v) const {
+    int count = 0;
+    for (Halfedge h : CGAL::halfedges_around_target(v, *mesh)) count += typeBoundary(h) ? 1 : 0;
+    return count;
+  }
+  SimplifyTolerance tolerance;
+  const std::vector<CGAL::Bbox_3>* frozen;
+
+  bool touchesObstacle(Vertex v) const {
+    for (Halfedge h : CGAL::halfedges_around_target(v, *mesh)) {
+      if (!mesh->is_border(h) && static_cast<FaceType>(types[mesh->face(h)]) == FaceType::kObstacle)
+        return true;
+    }
+    return false;
+  }
+  // The tolerance of a collapse of edge (a, b).
+  double toleranceOf(Vertex a, Vertex b) const {
+    return touchesObstacle(a) || touchesObstacle(b) ? tolerance.obstacle_m : tolerance.frontier_m;
+  }
+
+  bool isFrozen(Vertex v) const {
+    const auto& p = mesh->point(v);
+    const double x = CGAL::to_double(p.x()), y = CGAL::to_double(p.y()), z = CGAL::to_double(p.z());
+    for (const auto& box : *frozen) {
+      if (x >= box.xmin() && x <= box.xmax() && y >= box.ymin() && y <= box.ymax() &&
+          z >= box.zmin() && z <= box.zmax()) {
+        return true;
+      }
+    }
+    return false;
+  }
+
+  // May `removed` move onto `kept` along edge h (from kept to removed or back)? Walls: only within
+  // its planes. Region boundaries: by at most the tolerance, or along their own curve where it runs
+  // straight (within the tolerance of the line from `kept` to the curve's next vertex: a corner of
+  // the curve stays, or the region it bounds would shrink).
+  bool mayCollapse(Vertex removed, Vertex kept, Halfedge h) const {
+    if ((wallMask(removed) & ~wallMask(kept)) != 0) return false;
+    const int boundary_edges = typeBoundaryEdges(removed);
+    if (boundary_edges == 0) return true;
+    const double limit = toleranceOf(removed, kept);
+    if (CGAL::to_double(CGAL::squared_distance(mesh->point(removed), mesh->point(kept))) <=
+        limit * limit) {
+      return true;
+    }
+    if (boundary_edges != 2 || !typeBoundary(h)) return false;
+    Vertex next = kept;
+    for (Halfedge g : CGAL::halfedges_around_target(removed, *mesh)) {
+      if (typeBoundary(g) && mesh->source(g) != kept) next = mesh->source(g);
+    }
+    if (next == kept) return false;
+    const auto line = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::Line_3(
+        mesh->point(kept), mesh->point(next));
+    return CGAL::to_double(CGAL::squared_distance(mesh->point(removed), line)) <= limit * limit;
+  }
+};
+
+// Placement: the kept vertex's position (the allowed direction with the lower quadric error).
+template <class Mesh, class QuadricMap>
+struct HalfedgePlacement {
+  const Constraints<Mesh>* constraints;
+  const QuadricMap* quadrics;
+  template <class Profile>
+  boost::optional<typename Profile::Point> operator()(const Profile& profile) const {
+    const auto v0 = profile.v0(), v1 = profile.v1();
+    const auto h = profile.v0_v1();
+    if (constraints->isFrozen(v0) || constraints->isFrozen(v1)) return boost::none;
+    const bool onto_v0 = constraints->mayCollapse(v1, v0, h);
+    const bool onto_v1 = constraints->mayCollapse(v0, v1, h);
+    if (!onto_v0 && !onto_v1) return boost::none;
+    const Eigen::Vector3f p0 = toVector(profile.p0()), p1 = toVector(profile.p1());
+    const float error_onto_v0 = onto_v0 ? (*quadrics)[v1].error(p0 - p1) : INFINITY;
+    const float error_onto_v1 = onto_v1 ? (*quadrics)[v0].error(p1 - p0) : INFINITY;
+    return error_onto_v0 <= error_onto_v1 ? profile.p0() : profile.p1();
+  }
+};
+
+// Cost: RMS distance of the merged vertex to the planes both have absorbed, in units of the
+// collapse's tolerance (the simplification stops above 1).
+template <class Mesh, class QuadricMap>
+struct QuadricCost {
+  const Constraints<Mesh>* constraints;
+  const QuadricMap* quadrics;
+  template <class Profile>
+  boost::optional<typename Profile::FT> operator()(
+      const Profile& profile, const boost::optional<typename Profile::Point>& placement) const {
+    using FT = typename Profile::FT;
+    if (!placement) return boost::none;
+    const Eigen::Vector3f x = toVector(*placement);
+    const VertexQuadric& q0 = (*quadrics)[profile.v0()];
+    const VertexQuadric& q1 = (*quadrics)[profile.v1()];
+    const float error = q0.error(x - toVector(profile.p0())) + q1.error(x - toVector(profile.p1()));
+    const float weight = q0.weight + q1.weight;
+    const double rms = weight > 0.0f ? std::sqrt(std::max(0.0f, error) / weight) : 0.0;
+    const double tolerance = constraints->toleranceOf(profile.v0(), profile.v1());
+    if (!(tolerance > 0.0)) return boost::none;
+    return FT(rms / tolerance);
+  }
+};
+
+struct CostAboveTolerance {
+  template <class F, class Profile>
+  bool operator()(const F& cost, const Profile&, std::size_t, std::size_t) const {
+    return CGAL::to_double(cost) > 1.0;
+  }
+};
+
+// Would triangles t and u (corner vertex ids ti, ui; equal ids are the same vertex) intersect other
+// than in the vertices and edge they share? Exact predicates.
+template <class K>
+bool trianglesCross(const typename K::Triangle_3& t, const int ti[3],
+                    const typename K::Triangle_3& u, const int ui[3]) {
+  int shared_t[3], shared_u[3], shared = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (int j = 0; j < 3; ++j) {
+      if (ti[i] == ui[j]) {
+        shared_t[shared] = i;
+        shared_u[shared] = j;
+        ++shared;
+      }
+    }
+  }
+  if (shared == 0) return CGAL::do_intersect(t, u);
+  if (shared >= 3) return true;  // a duplicate face
+  if (shared == 1) {
+    // They touch in vertex p; they cross if the edge of one opposite p meets the other.
+    const int a = shared_t[0], b = shared_u[0];
+    const typename K::Segment_3 t_far(t[(a + 1) % 3], t[(a + 2) % 3]),
+        u_far(u[(b + 1) % 3], u[(b + 2) % 3]);
+    return CGAL::do_intersect(t_far, u) || CGAL::do_intersect(u_far, t);
+  }
+  // They share an edge: they overlap if they are coplanar with their third corners on the same
+  // side.
+  const int t_third = 3 - shared_t[0] - shared_t[1], u_third = 3 - shared_u[0] - shared_u[1];
+  const auto& p = t[shared_t[0]];
+  const auto& q = t[shared_t[1]];
+  if (!CGAL::coplanar(p, q, t[t_third], u[u_third])) return false;
+  return CGAL::coplanar_orientation(p, q, t[t_third], u[u_third]) == CGAL::POSITIVE;
+}
+
+// Refuses collapses that would leave a face almost degenerate, turn it by more than 60 degrees,
+// or make it cross a face nearby (one touching the collapse's 1-ring): the simplified block must
+// stay a valid polyhedron, and edge collapse knows nothing of self-intersections. Faces farther
+// away are left to the caller's global check.
+struct KeepFacesSound {
+  double min_area_squared;  // m^4
+  template <class Profile>
+  boost::optional<typename Profile::Point> operator()(
+      const Profile& profile, boost::optional<typename Profile::Point> placement) const {
+    // The checks run on double coordinates (exact predicates of Kernel): with exact constructions
+    // they judge the rounded mesh, which is the one that must stay valid.
+    using K = Kernel;
+    using Triangle = K::Triangle_3;
+    auto approx = [](const typename Profile::Point& p) {
+      return K::Point_3(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+    };
+    if (!placement) return placement;
+    const K::Point_3 placed = approx(*placement);
+    const auto& mesh = profile.surface_mesh();
+    const auto v0 = profile.v0(), v1 = profile.v1();
+    const Eigen::Vector3d x(CGAL::to_double(placement->x()), CGAL::to_double(placement->y()),
+                            CGAL::to_double(placement->z()));
+    // The merged vertex gets v0's id; the faces that change, as they will be.
+    const int merged_id = static_cast<int>(v0.idx());
+    std::vector<Triangle> changed;
+    std::vector<std::array<int, 3>> changed_ids;
+    std::vector<typename Profile::Triangle_mesh::Face_index> old_faces;
+    for (const auto moved : {v0, v1}) {
+      for (const auto h : CGAL::halfedges_around_target(moved, mesh)) {
+        if (mesh.is_border(h)) continue;
+        old_faces.push_back(mesh.face(h));
+        const auto a = mesh.source(h), b = mesh.target(mesh.next(h));  // face (a, moved, b)
+        if (a == v0 || a == v1 || b == v0 || b == v1) continue;        // vanishes with the edge
+        const auto pa = mesh.point(a), pm = mesh.point(moved), pb = mesh.point(b);
+        const Eigen::Vector3d ea(CGAL::to_double(pa.x()), CGAL::to_double(pa.y()),
+                                 CGAL::to_double(pa.z()));
+        const Eigen::Vector3d em(CGAL::to_double(pm.x()), CGAL::to_double(pm.y()),
+                                 CGAL::to_double(pm.z()));
+        const Eigen::Vector3d eb(CGAL::to_double(pb.x()), CGAL::to_double(pb.y()),
+                                 CGAL::to_double(pb.z()));
+        const Eigen::Vector3d before = (em - ea).cross(eb - ea), after = (x - ea).cross(eb - ea);
+        if (after.squaredNorm() < 4.0 * min_area_squared) return boost::none;
+        if (before.dot(after) < 0.5 * before.norm() * after.norm()) return boost::none;
+        changed.emplace_back(approx(pa), placed, approx(pb));
+        changed_ids.push_back({static_cast<int>(a.idx()), merged_id, static_cast<int>(b.idx())});
+      }
+    }
+    // The faces around the ring that stay as they are.
+    std::vector<typename Profile::Triangle_mesh::Face_index> nearby;
+    for (const auto moved : {v0, v1}) {
+      for (const auto ring : CGAL::vertices_around_target(mesh.halfedge(moved), mesh)) {
+        for (const auto f : CGAL::faces_around_target(mesh.halfedge(ring), mesh)) {
+          if (f == Profile::Triangle_mesh::null_face()) continue;
+          if (std::find(old_faces.begin(), old_faces.end(), f) != old_faces.end()) continue;
+          if (std::find(nearby.begin(), nearby.end(), f) != nearby.end()) continue;
+          nearby.push_back(f);
+        }
+      }
+    }
+    for (size_t i = 0; i < changed.size(); ++i) {
+      for (size_t j = i + 1; j < changed.size(); ++j) {
+        if (trianglesCross<K>(changed[i], changed_ids[i].data(), changed[j],
+                              changed_ids[j].data())) {
+          return boost::none;
+        }
+      }
+      for (const auto f : nearby) {
+        int ids[3], k = 0;
+        K::Point_3 corners[3];
+        for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+          ids[k] = (v == v1) ? merged_id : static_cast<int>(v.idx());
+          corners[k++] = approx(mesh.point(v));
+        }
+        if (trianglesCross<K>(changed[i], changed_ids[i].data(),
+                              Triangle(corners[0], corners[1], corners[2]), ids)) {
+          return boost::none;
+        }
+      }
+    }
+    return placement;
+  }
+};
+
+// Merges the two quadrics into the surviving vertex.
+template <class Mesh, class QuadricMap>
+struct MergeQuadrics : SMS::Edge_collapse_visitor_base<Mesh> {
+  QuadricMap* quadrics;
+  VertexQuadric merged;
+  explicit MergeQuadrics(QuadricMap* q) : quadrics(q) {}
+  template <class Profile, class Point>
+  void OnCollapsing(const Profile& profile, const boost::optional<Point>& placement) {
+    if (!placement) return;
+    const Eigen::Vector3f x = toVector(*placement);
+    merged = VertexQuadric();
+    merged.absorb((*quadrics)[profile.v0()], toVector(profile.p0()) - x);
+    merged.absorb((*quadrics)[profile.v1()], toVector(profile.p1()) - x);
+  }
+  template <class Profile, class Vertex>
+  void OnCollapsed(const Profile&, const Vertex& kept) {
+    (*quadrics)[kept] = merged;
+  }
+};
+
+template <class Point>
+Eigen::Vector3d toVector3d(const Point& p) {
+  return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+}
+
+}  // namespace
+
+template <class Mesh>
+int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance& tolerance,
+                      const std::vector<CGAL::Bbox_3>& frozen, Mesh* mesh) {
+  if (tolerance.off()) return 0;
+  mesh->collect_garbage();
+  using Vertex = typename Mesh::Vertex_index;
+  using QuadricMap = typename Mesh::template Property_map<Vertex, VertexQuadric>;
+  QuadricMap quadrics = mesh->template add_property_map<Vertex, VertexQuadric>("v:quadric").first;
+  for (auto f : mesh->faces()) {
+    const auto h = mesh->halfedge(f);
+    const Vertex a = mesh->source(h), b = mesh->target(h), c = mesh->target(mesh->next(h));
+    const Eigen::Vector3d pa = toVector3d(mesh->point(a)), pb = toVector3d(mesh->point(b)),
+                          pc = toVector3d(mesh->point(c));
+    const Eigen::Vector3d normal = (pb - pa).cross(pc - pa);
+    const double twice_area = normal.norm();
+    if (!(twice_area > 0.0)) continue;  // degenerate: no plane; its neighbours carry the shape
+    const Eigen::Vector3f n = (normal / twice_area).cast<float>();
+    for (Vertex v : {a, b, c})
+      quadrics[v].addPlaneThroughCentre(n, static_cast<float>(twice_area / 6.0));
+  }
+  const Constraints<Mesh> constraints{
+      mesh,
+      mesh->template add_property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName, 0)
+          .first,
+      {cube.xmin(), cube.xmax(), cube.ymin(), cube.ymax(), cube.zmin(), cube.zmax()},
+      tolerance,
+      &frozen};
+  const int collapses = SMS::edge_collapse(
+      *mesh, CostAboveTolerance(),
+      CGAL::parameters::get_cost(QuadricCost<Mesh, QuadricMap>{&constraints, &quadrics})
+          .get_placement(HalfedgePlacement<Mesh, QuadricMap>{&constraints, &quadrics})
+          .filter(KeepFacesSound{1e-14})
+          .visitor(MergeQuadrics<Mesh, QuadricMap>(&quadrics)));
+  mesh->remove_property_map(quadrics);
+  mesh->collect_garbage();
+  return collapses;
+}
+
+template int simplifyBlockMesh<SurfaceMesh>(const Kernel::Iso_cuboid_3&, const SimplifyTolerance&,
+                                            const std::vector<CGAL::Bbox_3>&, SurfaceMesh*);
+
+}  // namespace polyhedral_exploration

@@ -1,0 +1,131 @@
+#include "polyhedral_exploration/core/map_io.h"
+
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
+#include <sstream>
+#include <stdexcept>
+
+#include "polyhedral_exploration/core/ply_io.h"
+#include "polyhedral_exploration/core/rigid_pose.h"
+
+namespace polyhedral_exploration {
+namespace {
+constexpr const char* kBlockSizeComment = "block_size ";
+constexpr const char* kKeyframeComment = "keyframe ";
+}  // namespace
+
+void saveMap(const std::string& path, const WorldMap& map) {
+  Polyhedron all;
+  PlyExtras extras;
+  extras.double_precision = true;
+  std::ostringstream size;
+  size.precision(17);
+  size << kBlockSizeComment << map.config().block_size;
+  extras.comments.push_back("polyhedral_exploration world map");
+  extras.comments.push_back(size.str());
+  for (const auto& pose : map.keyframes()) {  // the keyframe rule continues after a reload
+    std::ostringstream keyframe;
+    keyframe.precision(17);
+    keyframe << kKeyframeComment;
+    const Eigen::Quaterniond q(pose.linear());
+    keyframe << pose.translation().x() << ' ' << pose.translation().y() << ' '
+             << pose.translation().z() << ' ' << q.x() << ' ' << q.y() << ' ' << q.z() << ' '
+             << q.w();
+    extras.comments.push_back(keyframe.str());
+  }
+  std::vector<int32_t> vx, vy, vz, fx, fy, fz;
+  for (const auto& entry : map.blocks()) {
+    const Polyhedron block = toPolyhedron(entry.second);
+    const int offset = all.vertexCount();
+    all.vertices.insert(all.vertices.end(), block.vertices.begin(), block.vertices.end());
+    for (int i = 0; i < block.vertexCount(); ++i) {
+      vx.push_back(entry.first.x);
+      vy.push_back(entry.first.y);
+      vz.push_back(entry.first.z);
+    }
+    for (int f = 0; f < block.faceCount(); ++f) {
+      const auto& face = block.faces[f];
+      all.faces.push_back({face[0] + offset, face[1] + offset, face[2] + offset});
+      all.face_types.push_back(block.face_types[f]);
+      fx.push_back(entry.first.x);
+      fy.push_back(entry.first.y);
+      fz.push_back(entry.first.z);
+    }
+  }
+  extras.vertex_ints = {{"block_x", vx}, {"block_y", vy}, {"block_z", vz}};
+  extras.face_ints = {{"block_x", fx}, {"block_y", fy}, {"block_z", fz}};
+  writePolyhedronPly(path, all, PlyEncoding::kBinaryLittleEndian, &extras);
+}
+
+WorldMap loadMap(const std::string& path, WorldMapConfig config) {
+  PlyExtras extras;
+  const Polyhedron all = readPolyhedronPly(path, nullptr, &extras);
+  bool has_block_size = false;
+  std::vector<Eigen::Isometry3d> keyframes;
+  for (const auto& comment : extras.comments) {
+    if (comment.rfind(kBlockSizeComment, 0) == 0) {
+      config.block_size = std::stod(comment.substr(std::string(kBlockSizeComment).size()));
+      has_block_size = true;
+    } else if (comment.rfind(kKeyframeComment, 0) == 0) {
+      try {
+        keyframes.push_back(parsePose(comment.substr(std::string(kKeyframeComment).size())));
+      } catch (const std::exception& error) {
+        throw std::runtime_error(path + ": bad keyframe: " + error.what());
+      }
+    }
+  }
+  const auto* vx = extras.vertexInts("block_x");
+  const auto* vy = extras.vertexInts("block_y");
+  const auto* vz = extras.vertexInts("block_z");
+  const auto* fx = extras.faceInts("block_x");
+  const auto* fy = extras.faceInts("block_y");
+  const auto* fz = extras.faceInts("block_z");
+  if (!has_block_size || !vx || !vy || !vz || !fx || !fy || !fz) {
+    throw std::runtime_error(
+        path + ": not a polyhedral_exploration world map (no block size or block ids)");
+  }
+  // Vertices and faces of a block are contiguous and in the block's own index order; blocks are
+  // rebuilt the way WorldMap keeps them (toSurfaceMesh of their vertex and face lists).
+  std::map<BlockKey, Polyhedron> lists;
+  std::map<BlockKey, int> first_vertex;
+  for (int i = 0; i < all.vertexCount(); ++i) {
+    const BlockKey key{(*vx)[i], (*vy)[i], (*vz)[i]};
+    Polyhedron& block = lists[key];
+    if (block.vertices.empty()) first_vertex[key] = i;
+    if (i - first_vertex[key] != block.vertexCount()) {
+      throw std::runtime_error(path + ": the vertices of a block are not contiguous");
+    }
+    block.vertices.push_back(all.vertices[i]);
+  }
+  for (int f = 0; f < all.faceCount(); ++f) {
+    const BlockKey key{(*fx)[f], (*fy)[f], (*fz)[f]};
+    const auto found = lists.find(key);
+    if (found == lists.end())
+      throw std::runtime_error(path + ": a face belongs to a block without vertices");
+    Polyhedron& block = found->second;
+    std::array<int, 3> face;
+    for (int i = 0; i < 3; ++i) {
+      face[i] = all.faces[f][i] - first_vertex[key];
+      if (face[i] < 0 || face[i] >= block.vertexCount()) {
+        throw std::runtime_error(path + ": a face uses a vertex of another block");
+      }
+    }
+    block.faces.push_back(face);
+    block.face_types.push_back(all.face_types[f]);
+  }
+  std::map<BlockKey, SurfaceMesh> blocks;
+  for (const auto& entry : lists) {
+    try {
+      blocks.emplace(entry.first, toSurfaceMesh(entry.second));
+    } catch (const std::exception& error) {
+      throw std::runtime_error(path + ": a block is not a polyhedron: " + error.what());
+    }
+    if (!CGAL::is_closed(blocks.at(entry.first)))
+      throw std::runtime_error(path + ": a block is not closed");
+  }
+  WorldMap map(config);
+  map.restore(std::move(blocks), std::move(keyframes));
+  return map;
+}
+
+}  // namespace polyhedral_exploration

@@ -1,0 +1,704 @@
+#include "polyhedral_exploration/core/world_map.h"
+
+#include "polyhedral_exploration/core/block_simplification.h"
+#include "polyhedral_exploration/core/stage_clock.h"
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/corefinement.h>
+#include <CGAL/Polygon_mesh_processing/manifoldness.h>
+#include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
+#include <CGAL/Polygon_mesh_processing/self_intersections.h>
+#include <CGAL/Side_of_triangle_mesh.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <exception>
+#include <stdexcept>
+#include <utility>
+#include <vector>
+
+namespace polyhedral_exploration {
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using Face = SurfaceMesh::Face_index;
+using Vertex = SurfaceMesh::Vertex_index;
+using Edge = SurfaceMesh::Edge_index;
+
+// A failure that rejects the whole scan.
+struct Rejected : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+constexpr const char* kTypeProperty = "f:type";
+
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> typesOf(Mesh& mesh) {
+  return mesh.template add_property_map<typename Mesh::Face_index, uint8_t>(kTypeProperty, 0).first;
+}
+
+// Carries face types through a corefinement: sub-faces inherit their parent's, copies keep theirs.
+template <class Mesh>
+struct TypeVisitor : PMP::Corefinement::Default_visitor<Mesh> {
+  using FaceIndex = typename Mesh::Face_index;
+  using TypeMap = typename Mesh::template Property_map<FaceIndex, uint8_t>;
+  std::vector<std::pair<const Mesh*, TypeMap>> maps;
+  uint8_t parent_type = 0;
+
+  TypeMap& of(const Mesh& mesh) {
+    for (auto& entry : maps) {
+      if (entry.first == &mesh) return entry.second;
+    }
+    throw std::logic_error("face type map missing for a corefinement operand");
+  }
+  void add(Mesh& mesh) { maps.emplace_back(&mesh, typesOf(mesh)); }
+
+  void before_subface_creations(FaceIndex f, Mesh& mesh) { parent_type = of(mesh)[f]; }
+  void after_subface_created(FaceIndex f, Mesh& mesh) { of(mesh)[f] = parent_type; }
+  void after_face_copy(FaceIndex from, const Mesh& source, FaceIndex to, Mesh& target) {
+    of(target)[to] = of(source)[from];
+  }
+};
+
+Kernel::Iso_cuboid_3 cubeOf(const BlockKey& key, double size) {
+  return Kernel::Iso_cuboid_3(key.x * size, key.y * size, key.z * size, (key.x + 1) * size,
+                              (key.y + 1) * size, (key.z + 1) * size);
+}
+
+// The block's cube as a closed mesh, outward-oriented, every face a block wall.
+SurfaceMesh cubeMesh(const BlockKey& key, double size) {
+  const auto box = cubeOf(key, size);
+  SurfaceMesh mesh;
+  Vertex v[8];
+  for (int i = 0; i < 8; ++i) {
+    v[i] = mesh.add_vertex(Kernel::Point_3(i & 1 ? box.xmax() : box.xmin(),
+                                           i & 2 ? box.ymax() : box.ymin(),
+                                           i & 4 ? box.zmax() : box.zmin()));
+  }
+  const int quads[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
+                           {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
+  auto types = typesOf(mesh);
+  for (const auto& q : quads) {
+    types[mesh.add_face(v[q[0]], v[q[1]], v[q[2]])] =
+        static_cast<uint8_t>(FaceType::kBlockBoundary);
+    types[mesh.add_face(v[q[0]], v[q[2]], v[q[3]])] =
+        static_cast<uint8_t>(FaceType::kBlockBoundary);
+  }
+  return mesh;
+}
+
+template <class From, class To>
+To convertMesh(const From& from) {
+  To to;
+  std::vector<typename To::Vertex_index> vertices(from.number_of_vertices() +
+                                                  from.number_of_removed_vertices());
+  for (auto v : from.vertices()) {
+    const auto& p = from.point(v);
+    vertices[v.idx()] = to.add_vertex(
+        typename To::Point(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
+  }
+  auto from_types = from.template property_map<typename From::Face_index, uint8_t>(kTypeProperty);
+  auto to_types = typesOf(to);
+  for (auto f : from.faces()) {
+    std::vector<typename To::Vertex_index> corners;
+    for (auto v : CGAL::vertices_around_face(from.halfedge(f), from))
+      corners.push_back(vertices[v.idx()]);
+    const auto g = to.add_face(corners);
+    if (g == To::null_face()) throw Rejected("rounding the exact union broke its connectivity");
+    to_types[g] = from_types.second ? from_types.first[f] : 0;
+  }
+  return to;
+}
+
+// Snaps the vertices of block walls exactly onto the wall planes (rounded intersection points may
+// miss them by an ulp, and walls must match across operations exactly).
+void snapWalls(const BlockKey& key, double size, SurfaceMesh* mesh) {
+  const auto box = cubeOf(key, size);
+  const double low[3] = {box.xmin(), box.ymin(), box.zmin()},
+               high[3] = {box.xmax(), box.ymax(), box.zmax()};
+  const double tolerance = 1e-9 * std::max(1.0, size);
+  const auto types = typesOf(*mesh);
+  for (Face f : mesh->faces()) {
+    if (types[f] != static_cast<uint8_t>(FaceType::kBlockBoundary)) continue;
+    std::vector<Vertex> corners;
+    for (Vertex v : CGAL::vertices_around_face(mesh->halfedge(f), *mesh)) corners.push_back(v);
+    for (int axis = 0; axis < 3; ++axis) {
+      for (double plane : {low[axis], high[axis]}) {
+        bool on_plane = true;
+        for (Vertex v : corners)
+          on_plane = on_plane && std::abs(mesh->point(v)[axis] - plane) <= tolerance;
+        if (!on_plane) continue;
+        for (Vertex v : corners) {
+          const auto& p = mesh->point(v);
+          double c[3] = {p.x(), p.y(), p.z()};
+          c[axis] = plane;
+          mesh->point(v) = Kernel::Point_3(c[0], c[1], c[2]);
+        }
+      }
+    }
+  }
+}
+
+// Why a mesh is not a valid block polyhedron ("" if it is), and where.
+struct Defect {
+  std::string reason;
+  std::vector<CGAL::Bbox_3> regions;  // the corners of the offending faces, the pinched vertices
+};
+
+Defect findDefect(const SurfaceMesh& mesh) {
+  Defect defect;
+  if (mesh.is_empty()) return defect;
+  if (!CGAL::is_closed(mesh)) {
+    defect.reason = "the result is not closed";
+    return defect;
+  }
+  std::vector<SurfaceMesh::Halfedge_index> pinched;
+  PMP::non_manifold_vertices(mesh, std::back_inserter(pinched));
+  for (auto h : pinched) defect.regions.push_back(mesh.point(mesh.target(h)).bbox());
+  if (!pinched.empty()) defect.reason = "the result has non-manifold vertices";
+  for (Face f : mesh.faces()) {
+    // Degenerate exactly, or so thin that its normal vanishes in double precision (the planner and
+    // every consumer of the map compute normals in doubles).
+    const auto h = mesh.halfedge(f);
+    const Kernel::Vector_3 normal =
+        CGAL::cross_product(mesh.point(mesh.target(h)) - mesh.point(mesh.source(h)),
+                            mesh.point(mesh.target(mesh.next(h))) - mesh.point(mesh.source(h)));
+    if (!PMP::is_degenerate_triangle_face(f, mesh) && normal.squared_length() != 0.0) continue;
+    if (defect.reason.empty()) defect.reason = "the result has a degenerate face";
+    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      defect.regions.push_back(mesh.point(v).bbox());
+  }
+  if (!defect.reason.empty()) return defect;
+  std::vector<std::pair<Face, Face>> crossing;
+  PMP::self_intersections(mesh, std::back_inserter(crossing));
+  for (const auto& pair : crossing) {
+    for (Face f : {pair.first, pair.second}) {
+      for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+        defect.regions.push_back(mesh.point(v).bbox());
+    }
+  }
+  if (!crossing.empty()) {
+    defect.reason = "the result intersects itself";
+    return defect;
+  }
+  if (!(PMP::volume(mesh) > 0.0)) defect.reason = "the result is not outward-oriented";
+  return defect;
+}
+
+std::string blockDefect(const SurfaceMesh& mesh) { return findDefect(mesh).reason; }
+
+// Grows each region by `margin` metres on every side and adds it to `frozen`.
+void freeze(const std::vector<CGAL::Bbox_3>& regions, double margin,
+            std::vector<CGAL::Bbox_3>* frozen) {
+  for (const auto& r : regions) {
+    frozen->emplace_back(r.xmin() - margin, r.ymin() - margin, r.zmin() - margin, r.xmax() + margin,
+                         r.ymax() + margin, r.zmax() + margin);
+  }
+}
+
+// How many times a simplification that broke the block is redone with the broken places frozen.
+constexpr int kSimplificationRounds = 6;
+
+// Rank of a face type where faces of two operands coincide: the higher one is kept.
+int rankInClip(FaceType type) {  // the scan's own faces beat the cube's walls
+  return type == FaceType::kObstacle ? 3 : (type == FaceType::kBlockBoundary ? 0 : 2);
+}
+int rankInUnion(FaceType type) {  // free space continuing through a wall beats any surface there
+  return type == FaceType::kBlockBoundary ? 4 : (type == FaceType::kObstacle ? 3 : 2);
+}
+
+// Where an output face lies on a face of an operand (coplanar, same orientation), keeps the type
+// of higher rank.
+void resolveCoincidentTypes(const SurfaceMesh& a, const SurfaceMesh& b, int (*rank)(FaceType),
+                            SurfaceMesh* out) {
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  auto out_types = typesOf(*out);
+  auto triangleOf = [](const SurfaceMesh& mesh, Face f) {
+    const auto h = mesh.halfedge(f);
+    return Kernel::Triangle_3(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
+                              mesh.point(mesh.target(mesh.next(h))));
+  };
+  std::vector<Face> candidates;
+  for (const SurfaceMesh* operand : {&a, &b}) {
+    if (operand->is_empty()) continue;
+    Tree tree(faces(*operand).first, faces(*operand).second, *operand);
+    for (Face f : out->faces()) {
+      const FaceType current = static_cast<FaceType>(out_types[f]);
+      if (rank(current) >= 4) continue;
+      const Kernel::Triangle_3 triangle = triangleOf(*out, f);
+      const Kernel::Point_3 centroid = CGAL::centroid(triangle);
+      // Operand faces whose boxes hold the centroid (a box query: no distance search).
+      const double e = 1e-9;
+      candidates.clear();
+      tree.all_intersected_primitives(
+          CGAL::Bbox_3(centroid.x() - e, centroid.y() - e, centroid.z() - e, centroid.x() + e,
+                       centroid.y() + e, centroid.z() + e),
+          std::back_inserter(candidates));
+      const Kernel::Vector_3 n_out = triangle.supporting_plane().orthogonal_vector();
+      for (Face g : candidates) {
+        const FaceType other = faceTypeOf(*operand, g);
+        if (rank(other) <= rank(static_cast<FaceType>(out_types[f]))) continue;
+        const Kernel::Triangle_3 face = triangleOf(*operand, g);
+        if (face.is_degenerate() || CGAL::squared_distance(face, centroid) > 1e-20) continue;
+        if (n_out * face.supporting_plane().orthogonal_vector() > 0)
+          out_types[f] = static_cast<uint8_t>(other);
+      }
+    }
+  }
+}
+
+enum class BooleanOperation { kIntersection, kUnion };
+auto rankOf(BooleanOperation op) {
+  return op == BooleanOperation::kUnion ? rankInUnion : rankInClip;
+}
+
+struct StageTimes {
+  double boolean_ms = 0.0, simplify_ms = 0.0, validate_ms = 0.0;
+  int simplifications_dropped = 0;
+  int frozen_regions = 0;  // places where the simplification was held back to keep the block valid
+  int exact_operations = 0;  // operations redone with exact constructions
+};
+
+template <class Mesh>
+bool corefine(BooleanOperation op, Mesh& a, Mesh& b, Mesh& out) {
+  TypeVisitor<Mesh> visitor;
+  visitor.add(a);
+  visitor.add(b);
+  visitor.add(out);
+  return op == BooleanOperation::kUnion
+             ? PMP::corefine_and_compute_union(a, b, out, CGAL::parameters::visitor(visitor))
+             : PMP::corefine_and_compute_intersection(a, b, out,
+                                                      CGAL::parameters::visitor(visitor));
+}
+
+// `valid` re-simplified within `tolerance`. Where a simplification breaks the block (a collapse
+// folds a face through one farther away than the simplifier checks), it is redone with the corners
+// of the offending faces frozen; if that does not converge, the block stays unsimplified.
+SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboid_3& cube,
+                               const SimplifyTolerance& tolerance, StageTimes* times) {
+  if (tolerance.off() || valid.number_of_faces() <= 12) return valid;
+  StageClock clock;
+  std::vector<CGAL::Bbox_3> frozen;
+  for (int round = 0; round < kSimplificationRounds; ++round) {
+    SurfaceMesh simplified = valid;
+    simplifyBlockMesh(cube, tolerance, frozen, &simplified);
+    times->simplify_ms += clock.lapMs();
+    const Defect defect = findDefect(simplified);
+    times->validate_ms += clock.lapMs();
+    if (defect.reason.empty()) {
+      times->frozen_regions += static_cast<int>(frozen.size());
+      return simplified;
+    }
+    if (defect.regions.empty()) break;
+    freeze(defect.regions, 1e-9, &frozen);
+  }
+  ++times->simplifications_dropped;
+  return valid;
+}
+
+// a op b with face types, simplified within `tolerance` (0: not simplified), as a valid block.
+// Double precision first; if its rounded intersection points leave the result invalid, the
+// operation is redone with exact constructions and the result simplified exactly *before* it is
+// rounded (the micro-slivers that rounding cannot survive are the first to collapse), then checked.
+// Throws Rejected with the reason when neither works.
+SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, BooleanOperation op,
+                             const BlockKey& key, double block_size,
+                             const SimplifyTolerance& tolerance, StageTimes* times) {
+  const char* operation = op == BooleanOperation::kUnion ? "union" : "block clip";
+  const auto cube = cubeOf(key, block_size);
+  StageClock clock;
+  std::string reason;
+  try {
+    SurfaceMesh a = a_in, b = b_in, out;
+    const bool ok = corefine(op, a, b, out);
+    times->boolean_ms += clock.lapMs();
+    if (ok) {
+      snapWalls(key, block_size, &out);
+      reason = blockDefect(out);
+      times->validate_ms += clock.lapMs();
+      if (reason.empty()) {
+        resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
+        return simplifyValidBlock(out, cube, tolerance, times);
+      }
+    } else {
+      reason = "the corefinement could not build a manifold result";
+    }
+  } catch (const std::exception& error) {
+    reason = std::string("the corefinement failed: ") + error.what();
+    times->boolean_ms += clock.lapMs();
+  }
+  try {
+    ExactMesh a = convertMesh<SurfaceMesh, ExactMesh>(a_in),
+              b = convertMesh<SurfaceMesh, ExactMesh>(b_in), out;
+    const bool ok = corefine(op, a, b, out);
+    times->boolean_ms += clock.lapMs();
+    if (!ok) throw Rejected(reason + "; with exact constructions too");
+    ++times->exact_operations;
+    {  // coincident faces typed before anything is simplified (on a rounded copy; same face order)
+      SurfaceMesh typed = convertMesh<ExactMesh, SurfaceMesh>(out);
+      resolveCoincidentTypes(a_in, b_in, rankOf(op), &typed);
+      auto exact_types = typesOf(out);
+      auto typed_types = typesOf(typed);
+      auto g = typed.faces().begin();
+      for (auto f : out.faces()) exact_types[f] = typed_types[*g++];
+    }
+    // Rounded; the faces rounding flattens (intersection points nanometres apart) are collapsed
+    // away, the block checked, then simplified like any other. (Simplifying the exact mesh first
+    // would remove more of what rounding breaks, but CGAL 5.5's edge collapse crashed on some exact
+    // corefinement results.)
+    SurfaceMesh rounded = convertMesh<ExactMesh, SurfaceMesh>(out);
+    snapWalls(key, block_size, &rounded);
+    std::string defect = blockDefect(rounded);
+    if (!defect.empty() && defect.find("degenerate") != std::string::npos) {
+      PMP::remove_degenerate_faces(rounded);
+      rounded.collect_garbage();
+      snapWalls(key, block_size, &rounded);
+      defect = blockDefect(rounded);
+    }
+    times->validate_ms += clock.lapMs();
+    if (!defect.empty()) throw Rejected(reason + "; rounding the exact result: " + defect);
+    return simplifyValidBlock(rounded, cube, tolerance, times);
+  } catch (const Rejected& rejection) {
+    throw Rejected(std::string(operation) + " in block (" + std::to_string(key.x) + ", " +
+                   std::to_string(key.y) + ", " + std::to_string(key.z) + "): " + rejection.what());
+  } catch (const std::exception& error) {
+    throw Rejected(std::string(operation) + ": " + reason +
+                   "; exact retry failed: " + error.what());
+  }
+}
+
+// The scan shrunk towards its sensor: every vertex by `erosion` metres, and the vertices of the far
+// frontier (those on frontier-far faces and on no obstacle face) by `far_erosion` more; never past
+// the sensor.
+Polyhedron erode(const Polyhedron& scan, const Eigen::Vector3d& sensor, double erosion,
+                 double far_erosion) {
+  if (erosion <= 0.0 && far_erosion <= 0.0) return scan;
+  std::vector<uint8_t> far(scan.vertices.size(), 0), observed(scan.vertices.size(), 0);
+  for (int f = 0; f < scan.faceCount(); ++f) {
+    for (int corner : scan.faces[f]) {
+      if (scan.face_types[f] == FaceType::kFrontierFar) far[corner] = 1;
+      if (scan.face_types[f] == FaceType::kObstacle) observed[corner] = 1;
+    }
+  }
+  Polyhedron eroded = scan;
+  for (size_t i = 0; i < eroded.vertices.size(); ++i) {
+    Eigen::Vector3d& v = eroded.vertices[i];
+    const double shrink = erosion + (far[i] && !observed[i] ? far_erosion : 0.0);
+    const Eigen::Vector3d ray = v - sensor;
+    const double length = ray.norm();
+    if (shrink > 0.0 && length > 2.0 * shrink) v -= ray * (shrink / length);
+  }
+  return eroded;
+}
+
+}  // namespace
+
+void WorldMapConfig::validate() const {
+  if (!(block_size > 0.0) || !std::isfinite(block_size)) {
+    throw std::invalid_argument("block_size must be a positive number of metres");
+  }
+  if (!(simplify_tolerance >= 0.0))
+    throw std::invalid_argument("simplify_tolerance must be >= 0 metres");
+  if (!(frontier_simplify_tolerance >= 0.0)) {
+    throw std::invalid_argument("frontier_simplify_tolerance must be >= 0 metres");
+  }
+  if (!(scan_erosion >= 0.0)) throw std::invalid_argument("scan_erosion must be >= 0 metres");
+  if (!(far_frontier_erosion >= 0.0))
+    throw std::invalid_argument("far_frontier_erosion must be >= 0 metres");
+  if (!(change_tolerance >= 0.0))
+    throw std::invalid_argument("change_tolerance must be >= 0 metres");
+  if (!(min_change_area >= 0.0)) throw std::invalid_argument("min_change_area must be >= 0 m^2");
+  if (union_retries < 0) throw std::invalid_argument("union_retries must be >= 0");
+  if (!(keyframe_distance >= 0.0) || !(keyframe_angle >= 0.0)) {
+    throw std::invalid_argument("keyframe_distance and keyframe_angle must be >= 0");
+  }
+}
+
+WorldMap::WorldMap(const WorldMapConfig& config) : config_(config) { config_.validate(); }
+
+namespace {
+
+using ScanPrimitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+using ScanTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, ScanPrimitive>>;
+
+// A point on the scan's surface and the area it stands for.
+struct SurfaceSample {
+  Kernel::Point_3 point;
+  double area_m2;
+};
+
+// Points on the scan's surface, at most `spacing` apart on large faces, binned by block.
+std::map<BlockKey, std::vector<SurfaceSample>> surfaceSamples(const SurfaceMesh& scan,
+                                                              double block_size, double spacing) {
+  std::map<BlockKey, std::vector<SurfaceSample>> bins;
+  double area = 0.0;
+  auto add = [&](const Kernel::Point_3& p) {
+    const BlockKey key{static_cast<int32_t>(std::floor(p.x() / block_size)),
+                       static_cast<int32_t>(std::floor(p.y() / block_size)),
+                       static_cast<int32_t>(std::floor(p.z() / block_size))};
+    bins[key].push_back(SurfaceSample{p, area});
+  };
+  for (Face f : scan.faces()) {
+    const auto h = scan.halfedge(f);
+    const Kernel::Point_3 a = scan.point(scan.source(h)), b = scan.point(scan.target(h)),
+                          c = scan.point(scan.target(scan.next(h)));
+    const double longest =
+        std::sqrt(std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c),
+                            CGAL::squared_distance(c, a)}));
+    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
+    area = std::sqrt(CGAL::squared_area(a, b, c)) / ((n + 1) * (n + 2) / 2 + 1);
+    for (int i = 0; i <= n; ++i) {
+      for (int j = 0; i + j <= n; ++j) {
+        const double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n,
+                     w = 1.0 - u - v;
+        add(Kernel::Point_3(u * a.x() + v * b.x() + w * c.x(), u * a.y() + v * b.y() + w * c.y(),
+                            u * a.z() + v * b.z() + w * c.z()));
+      }
+    }
+    add(CGAL::centroid(a, b, c));
+  }
+  return bins;
+}
+
+bool isFullCube(const SurfaceMesh& mesh) {
+  if (mesh.number_of_faces() != 12) return false;
+  for (Face f : mesh.faces()) {
+    if (faceTypeOf(mesh, f) != FaceType::kBlockBoundary) return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+struct WorldMap::BlockIndex {
+  explicit BlockIndex(const SurfaceMesh& mesh)
+      : tree(faces(mesh).first, faces(mesh).second, mesh), inside(tree) {
+    tree.accelerate_distance_queries();
+  }
+  ScanTree tree;
+  CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside;
+
+  // How far p lies outside the block's free space (0 inside).
+  double outsideDistance(const Kernel::Point_3& p) const {
+    return inside(p) == CGAL::ON_UNBOUNDED_SIDE ? std::sqrt(tree.squared_distance(p)) : 0.0;
+  }
+};
+
+const WorldMap::BlockIndex& WorldMap::indexOf(const BlockKey& key) const {
+  auto& index = indices_[key];
+  if (!index) index = std::make_shared<BlockIndex>(blocks_.at(key));
+  return *index;
+}
+
+IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
+                                      const Eigen::Isometry3d& T_world_sensor) {
+  IntegrationReport report;
+  StageClock clock;
+  const Eigen::Vector3d sensor_world = T_world_sensor.translation();
+  if (!T_world_sensor.matrix().allFinite()) {
+    report.status = "the sensor pose is not finite";
+    return report;
+  }
+  for (size_t k = 0; k < keyframes_.size(); ++k) {
+    const double distance = (keyframes_[k].translation() - sensor_world).norm();
+    const double angle_deg =
+        Eigen::AngleAxisd(keyframes_[k].linear().transpose() * T_world_sensor.linear()).angle() *
+        180.0 / M_PI;
+    if (distance < config_.keyframe_distance && angle_deg < config_.keyframe_angle) {
+      char status[128];
+      std::snprintf(status, sizeof(status),
+                    "ok: no new view (%.0f mm and %.1f deg from keyframe %zu)", 1000 * distance,
+                    angle_deg, k);
+      report.ok = true;
+      report.status = status;
+      return report;
+    }
+  }
+  std::vector<std::pair<BlockKey, SurfaceMesh>> changed;
+  const double size = config_.block_size;
+  try {
+    for (const auto& v : scan_world.vertices) {
+      if (!v.allFinite()) throw Rejected("the scan has a non-finite vertex");
+    }
+    // The scan, perturbed for retry k by a little extra erosion.
+    auto scanMesh = [&](int attempt) {
+      const double extra[6] = {0.0, 0.001, 0.003, 0.009, 0.027, 0.081};
+      SurfaceMesh mesh;
+      try {
+        mesh = toSurfaceMesh(erode(scan_world, sensor_world,
+                                   config_.scan_erosion + extra[std::min(attempt, 5)],
+                                   config_.far_frontier_erosion));
+      } catch (const std::exception& error) {
+        throw Rejected(std::string("the scan is not a polyhedron: ") + error.what());
+      }
+      if (mesh.is_empty()) throw Rejected("the scan is empty");
+      if (!CGAL::is_closed(mesh)) throw Rejected("the scan is not closed");
+      if (!(PMP::volume(mesh) > 0.0)) throw Rejected("the scan is not outward-oriented");
+      return mesh;
+    };
+    const SurfaceMesh scan = scanMesh(0);
+    const ScanTree scan_tree(faces(scan).first, faces(scan).second, scan);
+    const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside_scan(
+        scan_tree);
+    const auto samples = surfaceSamples(
+        scan, size, std::min(size / 4.0, std::max(0.05, 2.0 * config_.change_tolerance)));
+    report.validate_ms += clock.lapMs();
+
+    const CGAL::Bbox_3 box = PMP::bbox(scan);
+    auto first = [&](double c) { return static_cast<int32_t>(std::floor(c / size)); };
+    for (int32_t x = first(box.xmin()); x <= first(box.xmax()); ++x) {
+      for (int32_t y = first(box.ymin()); y <= first(box.ymax()); ++y) {
+        for (int32_t z = first(box.zmin()); z <= first(box.zmax()); ++z) {
+          const BlockKey key{x, y, z};
+          const auto cube = cubeOf(key, size);
+          const auto existing = blocks_.find(key);
+          const auto in_block = samples.find(key);
+          const bool crossed = in_block != samples.end() || scan_tree.do_intersect(cube.bbox());
+          if (!crossed &&
+              inside_scan(CGAL::midpoint(cube.min(), cube.max())) != CGAL::ON_BOUNDED_SIDE) {
+            continue;  // the scan does not reach this block
+          }
+          ++report.blocks_touched;
+          if (existing != blocks_.end()) {
+            // Does the scan extend this block's free space by more than the tolerance anywhere?
+            if (isFullCube(existing->second)) continue;
+            const BlockIndex& index = indexOf(key);
+            bool extends = false;
+            if (in_block != samples.end()) {
+              double new_area = 0.0;
+              for (const auto& sample : in_block->second) {
+                if (index.outsideDistance(sample.point) > config_.change_tolerance)
+                  new_area += sample.area_m2;
+                if (new_area >= config_.min_change_area) {
+                  extends = true;
+                  break;
+                }
+              }
+            }
+            for (int corner = 0; corner < 8 && !extends; ++corner) {
+              const Kernel::Point_3 p(corner & 1 ? cube.xmax() : cube.xmin(),
+                                      corner & 2 ? cube.ymax() : cube.ymin(),
+                                      corner & 4 ? cube.zmax() : cube.zmin());
+              extends = inside_scan(p) == CGAL::ON_BOUNDED_SIDE &&
+                        index.outsideDistance(p) > config_.change_tolerance;
+            }
+            report.validate_ms += clock.lapMs();
+            if (!extends && config_.change_tolerance > 0.0) continue;
+          }
+          // Union the scan's share of the block, retrying with a perturbed scan if it fails.
+          SurfaceMesh merged;
+          const SimplifyTolerance tolerance{config_.simplify_tolerance,
+                                            config_.frontier_simplify_tolerance};
+          for (int attempt = 0;; ++attempt) {
+            try {
+              SurfaceMesh piece;
+              StageTimes clip, merge;
+              if (!crossed) {
+                piece = cubeMesh(key, size);
+              } else {
+                const SurfaceMesh perturbed = attempt == 0 ? scan : scanMesh(attempt);
+                piece =
+                    booleanWithTypes(perturbed, cubeMesh(key, size),
+                                     BooleanOperation::kIntersection, key, size, tolerance, &clip);
+              }
+              report.clip_ms += clip.boolean_ms + clip.simplify_ms;
+              report.validate_ms += clip.validate_ms;
+              if (piece.is_empty()) break;
+              if (existing == blocks_.end()) {
+                merged = std::move(piece);
+              } else {
+                merged = booleanWithTypes(existing->second, piece, BooleanOperation::kUnion, key,
+                                          size, tolerance, &merge);
+              }
+              report.simplifications_dropped +=
+                  clip.simplifications_dropped + merge.simplifications_dropped;
+              report.frozen_regions += clip.frozen_regions + merge.frozen_regions;
+              report.exact_operations += clip.exact_operations + merge.exact_operations;
+              report.union_ms += merge.boolean_ms;
+              report.simplify_ms += merge.simplify_ms;
+              report.validate_ms += merge.validate_ms;
+              break;
+            } catch (const Rejected&) {
+              if (attempt >= config_.union_retries) throw;
+              ++report.retries;
+            }
+          }
+          clock.lapMs();
+          if (merged.is_empty()) continue;
+          changed.emplace_back(key, std::move(merged));
+        }
+      }
+    }
+  } catch (const Rejected& rejection) {
+    report.status = rejection.what();
+    return report;
+  } catch (const std::exception& error) {
+    report.status = std::string("unexpected failure: ") + error.what();
+    return report;
+  }
+  // Blocks are kept in canonical form (rebuilt from their vertex and face lists, as the loader
+  // does), so that a saved and loaded map continues exactly as one that never stopped.
+  for (auto& entry : changed) {
+    blocks_[entry.first] = toSurfaceMesh(toPolyhedron(entry.second));
+    indices_.erase(entry.first);
+  }
+  report.blocks_changed = static_cast<int>(changed.size());
+  keyframes_.push_back(T_world_sensor);
+  report.keyframe = true;
+  report.ok = true;
+  report.status = "ok";
+  return report;
+}
+
+MapStats WorldMap::size() const {
+  MapStats stats;
+  stats.blocks = static_cast<int>(blocks_.size());
+  for (const auto& entry : blocks_) {
+    stats.faces += static_cast<int>(entry.second.number_of_faces());
+    stats.vertices += static_cast<int>(entry.second.number_of_vertices());
+    stats.bytes += memoryBytes(entry.second);
+  }
+  return stats;
+}
+
+MapStats WorldMap::stats() const {
+  MapStats stats;
+  stats.blocks = static_cast<int>(blocks_.size());
+  for (const auto& entry : blocks_) {
+    const SurfaceMesh& mesh = entry.second;
+    stats.faces += static_cast<int>(mesh.number_of_faces());
+    stats.vertices += static_cast<int>(mesh.number_of_vertices());
+    stats.bytes += memoryBytes(mesh);
+    stats.volume_m3 += PMP::volume(mesh);
+    for (Face f : mesh.faces()) {
+      const FaceType type = faceTypeOf(mesh, f);
+      const double area = PMP::face_area(f, mesh);
+      if (type == FaceType::kObstacle) stats.obstacle_area_m2 += area;
+      if (isFrontier(type)) stats.frontier_area_m2 += area;
+    }
+  }
+  return stats;
+}
+
+Polyhedron WorldMap::surface() const {
+  Polyhedron result;
+  for (const auto& entry : blocks_) {
+    const Polyhedron block = toPolyhedron(entry.second);
+    const int offset = result.vertexCount();
+    result.vertices.insert(result.vertices.end(), block.vertices.begin(), block.vertices.end());
+    for (int f = 0; f < block.faceCount(); ++f) {
+      if (!isSurfaceOrFrontier(block.face_types[f])) continue;
+      const auto& face = block.faces[f];
+      result.faces.push_back({face[0] + offset, face[1] + offset, face[2] + offset});
+      result.face_types.push_back(block.face_types[f]);
+    }
+  }
+  return result;
+}
+
+}  // namespace polyhedral_exploration

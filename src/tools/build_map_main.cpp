@@ -1,0 +1,230 @@
+// build_map: a TUM RGB-D folder -> world map (PLY) and per-frame statistics (JSON lines). Every
+// depth frame with a ground-truth pose becomes a scan polyhedron that is unioned into the map.
+#include <getopt.h>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <string>
+#include <vector>
+
+#include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/ply_io.h"
+#include "polyhedral_exploration/core/scan_to_polyhedron.h"
+#include "polyhedral_exploration/core/tum_dataset.h"
+#include "polyhedral_exploration/core/world_map.h"
+#include "polyhedral_exploration/tools/cli_parse.h"
+#include "polyhedral_exploration/tools/json_writer.h"
+#include "polyhedral_exploration/tools/map_options.h"
+#include "polyhedral_exploration/tools/progress_bar.h"
+#include "polyhedral_exploration/tools/scan_options.h"
+
+namespace pe = polyhedral_exploration;
+
+namespace {
+
+constexpr const char* kProgram = "build_map";
+constexpr int kDefaultTargetFaces = 1294;  // the thesis's map experiment
+// Metres. The map's scans re-project missing data to 4 m, the Kinect's working range, not the
+// thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
+// sweeps four times the area, most of it space nothing was measured in.
+constexpr double kDefaultFrontierDistance = 4.0;
+
+enum Option { kOutput = 3000, kStats, kLoad, kEvery, kMaxFrames, kSaveScans, kHelp };
+
+struct Arguments {
+  std::string folder, output_path, stats_path, load_path;
+  std::string
+      save_scans_dir;  // --save-scans: every unioned scan polyhedron, world frame (benchmarks)
+  int every = 1;
+  int max_frames = 0;  // 0: all
+  pe::ScanOptions scan;
+  pe::WorldMapConfig map;
+};
+
+void printHelp() {
+  std::cout
+      << "Usage: " << kProgram
+      << " TUM_FOLDER --output map.ply --stats stats.jsonl [switches]\n\n"
+         "Unions the scan polyhedra of a TUM RGB-D sequence (depth.txt, groundtruth.txt, depth\n"
+         "PNGs; depth frames get the ground-truth pose nearest in time, within 0.02 s) into a\n"
+         "world map of typed faces (thesis chapter 2, 5.6).\n\n"
+         "  --output FILE.ply         the map (blocks, double coordinates, face types)\n"
+         "  --stats FILE.jsonl        a line per frame: times, map size, union status\n"
+         "  --load FILE.ply           continue a saved map\n"
+         "  --every N                 use every N-th frame (default 1)\n"
+         "  --max-frames N            stop after N frames (default all)\n"
+         "  --save-scans DIR          write every unioned scan polyhedron (world frame) as\n"
+         "                            DIR/scan_FRAME.ply (for benchmarks)\n\n"
+      << pe::mapOptionsHelp() << "\n"
+      << pe::scanOptionsHelp() << "  (build_map: --target-faces " << kDefaultTargetFaces
+      << " unless --limit or --target-faces is given, -f " << 1000 * kDefaultFrontierDistance
+      << " unless -f or --frontier-distance is given)\n\nExit status: 0 ok, 1 bad input, 2 usage "
+         "error.\n";
+}
+
+Arguments parseArguments(int argc, char** argv) {
+  Arguments args;
+  std::vector<option> options = {{"output", required_argument, nullptr, kOutput},
+                                 {"stats", required_argument, nullptr, kStats},
+                                 {"load", required_argument, nullptr, kLoad},
+                                 {"every", required_argument, nullptr, kEvery},
+                                 {"max-frames", required_argument, nullptr, kMaxFrames},
+                                 {"save-scans", required_argument, nullptr, kSaveScans},
+                                 {"help", no_argument, nullptr, kHelp}};
+  pe::appendScanLongOptions(&options);
+  pe::appendMapLongOptions(&options);
+  options.push_back({nullptr, 0, nullptr, 0});
+  const std::string short_options = std::string(":h") + pe::kScanShortOptions;
+  opterr = 0;
+  int code;
+  while ((code = getopt_long(argc, argv, short_options.c_str(), options.data(), nullptr)) != -1) {
+    if (pe::applyScanOption(code, optarg, &args.scan)) continue;
+    if (pe::applyMapOption(code, optarg, &args.map)) continue;
+    switch (code) {
+      case kOutput:
+        args.output_path = optarg;
+        break;
+      case kStats:
+        args.stats_path = optarg;
+        break;
+      case kLoad:
+        args.load_path = optarg;
+        break;
+      case kSaveScans:
+        args.save_scans_dir = optarg;
+        break;
+      case kEvery:
+        args.every = pe::parseIntOption("--every", optarg);
+        if (args.every < 1) throw pe::UsageError("--every must be >= 1");
+        break;
+      case kMaxFrames:
+        args.max_frames = pe::parseIntOption("--max-frames", optarg);
+        if (args.max_frames < 0) throw pe::UsageError("--max-frames must be >= 0");
+        break;
+      case 'h':
+      case kHelp:
+        printHelp();
+        std::exit(0);
+      case ':':
+        throw pe::UsageError(std::string("option ") + argv[optind - 1] + " needs a value");
+      default:
+        throw pe::UsageError(std::string("unknown option ") + argv[optind - 1]);
+    }
+  }
+  if (optind + 1 != argc) throw pe::UsageError("give exactly one TUM folder");
+  args.folder = argv[optind];
+  args.scan.finish(kDefaultTargetFaces);
+  if (!args.scan.frontier_distance_given)
+    args.scan.config.preparation.frontier_distance = kDefaultFrontierDistance;
+  return args;
+}
+
+double median(std::vector<double> values) {
+  if (values.empty()) return 0.0;
+  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
+  return values[values.size() / 2];
+}
+
+int run(const Arguments& args) {
+  args.map.validate();
+  args.scan.config.validate();
+  const pe::TumSequence sequence = pe::readTumSequence(args.folder);
+  pe::WorldMap map =
+      args.load_path.empty() ? pe::WorldMap(args.map) : pe::loadMap(args.load_path, args.map);
+  std::vector<const pe::TumFrame*> frames;
+  for (size_t i = 0; i < sequence.frames.size(); i += args.every)
+    frames.push_back(&sequence.frames[i]);
+  if (args.max_frames > 0 && static_cast<int>(frames.size()) > args.max_frames)
+    frames.resize(args.max_frames);
+  std::ofstream stats;
+  if (!args.stats_path.empty()) {
+    stats.open(args.stats_path);
+    if (!stats) throw std::runtime_error(args.stats_path + ": cannot write");
+  }
+  pe::ProgressBar progress(kProgram, static_cast<int>(frames.size()));
+  std::vector<double> scan_ms, union_ms, simplify_ms;
+  int failed = 0, unreadable = 0;
+  for (size_t i = 0; i < frames.size(); ++i) {
+    const pe::TumFrame& frame = *frames[i];
+    pe::JsonWriter line;
+    line.beginObject().field("frame", static_cast<int>(i)).field("stamp", frame.stamp);
+    try {
+      const pe::DepthImage depth = pe::readTumDepthPng(frame.depth_path, args.scan.depth_scale);
+      const pe::ScanPolyhedronResult scan =
+          pe::scanToPolyhedron(depth, args.scan.intrinsics, frame.T_world_camera, args.scan.config);
+      const pe::IntegrationReport report = map.integrate(scan.polyhedron, frame.T_world_camera);
+      const pe::MapStats size = map.size();
+      if (report.keyframe && !args.save_scans_dir.empty()) {
+        char name[32];
+        std::snprintf(name, sizeof(name), "/scan_%04zu.ply", i);
+        pe::writePolyhedronPly(args.save_scans_dir + name, scan.polyhedron,
+                               pe::PlyEncoding::kBinaryLittleEndian);
+      }
+      scan_ms.push_back(scan.times.total());
+      union_ms.push_back(report.clip_ms + report.union_ms);
+      simplify_ms.push_back(report.simplify_ms);
+      failed += report.ok ? 0 : 1;
+      line.field("scan_ms", scan.times.total())
+          .field("scan_faces", scan.polyhedron.faceCount())
+          .field("clip_ms", report.clip_ms)
+          .field("union_ms", report.clip_ms + report.union_ms)
+          .field("simplify_ms", report.simplify_ms)
+          .field("validate_ms", report.validate_ms)
+          .field("blocks_touched", report.blocks_touched)
+          .field("blocks_changed", report.blocks_changed)
+          .field("map_blocks", size.blocks)
+          .field("map_faces", size.faces)
+          .field("map_vertices", size.vertices)
+          .field("map_bytes", size.bytes)
+          .field("keyframe", report.keyframe)
+          .field("retries", report.retries)
+          .field("simplifications_dropped", report.simplifications_dropped)
+          .field("frozen_regions", report.frozen_regions)
+          .field("exact_operations", report.exact_operations)
+          .field("union_status", report.status);
+      char detail[96];
+      std::snprintf(detail, sizeof(detail), "| map %d faces | union %.0f ms%s", size.faces,
+                    report.clip_ms + report.union_ms, report.ok ? "" : " | FAILED");
+      progress.update(static_cast<int>(i + 1), detail);
+    } catch (const std::exception& error) {  // an unreadable frame is skipped, counted and reported
+      ++unreadable;
+      line.field("union_status", std::string("frame skipped: ") + error.what());
+      progress.update(static_cast<int>(i + 1), "| frame skipped");
+    }
+    line.endObject();
+    if (stats.is_open()) stats << line.str() << "\n";
+  }
+  if (!args.output_path.empty()) pe::saveMap(args.output_path, map);
+  const pe::MapStats s = map.stats();
+  std::printf("%s: %zu frames integrated (%d failed unions, %d unreadable, %d without a pose)\n",
+              kProgram, frames.size() - unreadable - failed, failed, unreadable,
+              sequence.frames_without_pose);
+  std::printf("  per frame   median scan %.1f ms, union %.1f ms, simplify %.1f ms\n",
+              median(scan_ms), median(union_ms), median(simplify_ms));
+  std::printf(
+      "  map         %d blocks, %d faces, %d vertices, %.2f MB; obstacle %.2f m^2, frontier %.2f "
+      "m^2, "
+      "volume %.2f m^3\n",
+      s.blocks, s.faces, s.vertices, s.bytes / 1e6, s.obstacle_area_m2, s.frontier_area_m2,
+      s.volume_m3);
+  if (!args.output_path.empty()) std::printf("  wrote %s\n", args.output_path.c_str());
+  return 0;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  try {
+    return run(parseArguments(argc, argv));
+  } catch (const pe::UsageError& error) {
+    std::fprintf(stderr, "%s: %s (see --help)\n", kProgram, error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s: error: %s\n", kProgram, error.what());
+    return 1;
+  }
+}
