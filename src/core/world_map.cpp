@@ -34,11 +34,11 @@ struct Rejected : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-constexpr const char* kTypeProperty = "f:type";
-
 template <class Mesh>
 typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> typesOf(Mesh& mesh) {
-  return mesh.template add_property_map<typename Mesh::Face_index, uint8_t>(kTypeProperty, 0).first;
+  return mesh
+      .template add_property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName, 0)
+      .first;
 }
 
 // Carries face types through a corefinement: sub-faces inherit their parent's, copies keep theirs.
@@ -101,7 +101,8 @@ To convertMesh(const From& from) {
     vertices[v.idx()] = to.add_vertex(
         typename To::Point(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z())));
   }
-  auto from_types = from.template property_map<typename From::Face_index, uint8_t>(kTypeProperty);
+  auto from_types =
+      from.template property_map<typename From::Face_index, uint8_t>(kFaceTypePropertyName);
   auto to_types = typesOf(to);
   for (auto f : from.faces()) {
     std::vector<typename To::Vertex_index> corners;

@@ -11,11 +11,12 @@
 // integrate(scan) for every block the scan reaches: intersects the scan with the block's cube,
 // unions the piece into the block with PMP::corefine_and_compute_union (types carried by a
 // corefinement visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of
-// the two operands coincide, obstacle beats frontier beats block wall), checks the result (closed,
-// manifold, free of self-intersections; on failure the union is redone with exact constructions),
-// and re-simplifies it by edge collapse within simplify_tolerance of the union, never moving a
-// vertex of a type boundary or a block wall. All blocks change together or none does: a scan that
-// fails anywhere leaves the map exactly as it was and is reported with the reason.
+// the two operands coincide, obstacle beats frontier, and free space through a wall beats both),
+// checks the result (closed, manifold, no degenerate face, free of self-intersections; on failure
+// the operation is redone with exact constructions and rounded, then with the scan shrunk a
+// little), and re-simplifies it by edge collapse (block_simplification.h). All blocks change
+// together or none does: a scan that fails anywhere leaves the map exactly as it was and is
+// reported with the reason.
 #pragma once
 
 #include <cstdint>
