@@ -148,6 +148,7 @@ void snapWalls(const BlockKey& key, double size, SurfaceMesh* mesh) {
 struct Defect {
   std::string reason;
   std::vector<CGAL::Bbox_3> regions;  // the corners of the offending faces, the pinched vertices
+  bool degenerate_faces = false;      // the reason is a degenerate face
 };
 
 Defect findDefect(const SurfaceMesh& mesh) {
@@ -170,6 +171,7 @@ Defect findDefect(const SurfaceMesh& mesh) {
                             mesh.point(mesh.target(mesh.next(h))) - mesh.point(mesh.source(h)));
     if (!PMP::is_degenerate_triangle_face(f, mesh) && normal.squared_length() != 0.0) continue;
     if (defect.reason.empty()) defect.reason = "the result has a degenerate face";
+    defect.degenerate_faces = true;
     for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
       defect.regions.push_back(mesh.point(v).bbox());
   }
@@ -340,29 +342,23 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     times->boolean_ms += clock.lapMs();
     if (!ok) throw Rejected(reason + "; with exact constructions too");
     ++times->exact_operations;
-    {  // coincident faces typed before anything is simplified (on a rounded copy; same face order)
-      SurfaceMesh typed = convertMesh<ExactMesh, SurfaceMesh>(out);
-      resolveCoincidentTypes(a_in, b_in, rankOf(op), &typed);
-      auto exact_types = typesOf(out);
-      auto typed_types = typesOf(typed);
-      auto g = typed.faces().begin();
-      for (auto f : out.faces()) exact_types[f] = typed_types[*g++];
-    }
     // Rounded; the faces rounding flattens (intersection points nanometres apart) are collapsed
     // away, the block checked, then simplified like any other. (Simplifying the exact mesh first
     // would remove more of what rounding breaks, but CGAL 5.5's edge collapse crashed on some exact
     // corefinement results.)
     SurfaceMesh rounded = convertMesh<ExactMesh, SurfaceMesh>(out);
     snapWalls(key, block_size, &rounded);
-    std::string defect = blockDefect(rounded);
-    if (!defect.empty() && defect.find("degenerate") != std::string::npos) {
+    Defect defect = findDefect(rounded);
+    if (defect.degenerate_faces) {
       PMP::remove_degenerate_faces(rounded);
       rounded.collect_garbage();
       snapWalls(key, block_size, &rounded);
-      defect = blockDefect(rounded);
+      defect = findDefect(rounded);
     }
     times->validate_ms += clock.lapMs();
-    if (!defect.empty()) throw Rejected(reason + "; rounding the exact result: " + defect);
+    if (!defect.reason.empty())
+      throw Rejected(reason + "; rounding the exact result: " + defect.reason);
+    resolveCoincidentTypes(a_in, b_in, rankOf(op), &rounded);
     return simplifyValidBlock(rounded, cube, tolerance, times);
   } catch (const Rejected& rejection) {
     throw Rejected(std::string(operation) + " in block (" + std::to_string(key.x) + ", " +

@@ -265,13 +265,5 @@ int run(const Arguments& args) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  try {
-    return run(parseArguments(argc, argv));
-  } catch (const pe::UsageError& error) {
-    std::fprintf(stderr, "%s: %s (see --help)\n", kProgram, error.what());
-    return 2;
-  } catch (const std::exception& error) {
-    std::fprintf(stderr, "%s: error: %s\n", kProgram, error.what());
-    return 1;
-  }
+  return pe::runCommandLineTool(kProgram, [&] { return run(parseArguments(argc, argv)); });
 }

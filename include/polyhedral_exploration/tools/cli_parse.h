@@ -3,7 +3,9 @@
 
 #include <cerrno>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -33,6 +35,21 @@ inline int parseIntOption(const std::string& option, const char* text) {
     throw UsageError(option + " expects an integer, got '" + text + "'");
   }
   return static_cast<int>(value);
+}
+
+// Runs a tool's body and turns what it throws into the tools' exit codes, with one line on stderr:
+// 2 for a usage error (with a hint to --help), 1 for anything else.
+template <class Body>
+int runCommandLineTool(const char* program, Body&& body) {
+  try {
+    return body();
+  } catch (const UsageError& error) {
+    std::fprintf(stderr, "%s: %s (see --help)\n", program, error.what());
+    return 2;
+  } catch (const std::exception& error) {
+    std::fprintf(stderr, "%s: error: %s\n", program, error.what());
+    return 1;
+  }
 }
 
 }  // namespace polyhedral_exploration
