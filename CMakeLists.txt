@@ -27,12 +27,14 @@ add_library(${PROJECT_NAME}_core
   src/core/contribution.cpp
   src/core/depth_image.cpp
   src/core/depth_refit.cpp
+  src/core/free_space_geometry.cpp
   src/core/grid_mesh.cpp
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
   src/core/map_io.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
+  src/core/path_planner.cpp
   src/core/pinhole_intrinsics.cpp
   src/core/ply_io.cpp
   src/core/polyhedron.cpp
@@ -48,7 +50,8 @@ target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen CGAL::CGAL PNG::
 set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- command-line tools -----------------------------------------------------------------------------
-add_library(${PROJECT_NAME}_tools STATIC src/tools/map_options.cpp src/tools/scan_options.cpp)
+add_library(${PROJECT_NAME}_tools STATIC
+  src/tools/map_options.cpp src/tools/planner_options.cpp src/tools/scan_options.cpp)
 target_link_libraries(${PROJECT_NAME}_tools PUBLIC ${PROJECT_NAME}_core)
 
 add_executable(scan_to_polyhedron src/tools/scan_to_polyhedron_main.cpp)
@@ -57,16 +60,21 @@ target_link_libraries(scan_to_polyhedron ${PROJECT_NAME}_tools)
 add_executable(build_map src/tools/build_map_main.cpp)
 target_link_libraries(build_map ${PROJECT_NAME}_tools)
 
+add_executable(plan_path src/tools/plan_path_main.cpp)
+target_link_libraries(plan_path ${PROJECT_NAME}_tools)
+
 # ---- benchmarks (not tests) ----------------------------------------------------------------------
 add_executable(reduction_bench bench/reduction_bench.cpp)
 target_link_libraries(reduction_bench ${PROJECT_NAME}_tools)
+add_executable(planner_bench bench/planner_bench.cpp)
+target_link_libraries(planner_bench ${PROJECT_NAME}_tools)
 
 # ---- install ------------------------------------------------------------------------------------
 install(TARGETS ${PROJECT_NAME}_core
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS build_map reduction_bench scan_to_polyhedron
+install(TARGETS build_map plan_path planner_bench reduction_bench scan_to_polyhedron
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
@@ -88,10 +96,12 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_io.cpp
     test/core/test_tum_frames.cpp
     test/core/test_world_map.cpp
+    test/core/test_path_planner.cpp
   )
   target_link_libraries(test_core ${PROJECT_NAME}_core)
   target_compile_definitions(test_core PRIVATE
     PE_TUM_DIR="${PE_TUM_DIR}"
-    PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>")
-  add_dependencies(test_core scan_to_polyhedron)
+    PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
+    PE_PLAN_PATH="$<TARGET_FILE:plan_path>")
+  add_dependencies(test_core scan_to_polyhedron plan_path)
 endif()

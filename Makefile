@@ -39,10 +39,16 @@ demo: build
 	  echo "wrote $(OUT)/scan_polyhedron.ply and $(OUT)/scan_stats.json"
 	@echo "== build_map over the shipped frames of freiburg1_xyz (ground-truth poses)"
 	@$(BIN)/build_map $(TUM) --output $(OUT)/map.ply --stats $(OUT)/map_stats.jsonl
+	@echo "== plan_path from the last camera position to the nearest reachable frontier"
+	@$(BIN)/plan_path --map $(OUT)/map.ply --from-last-keyframe --output $(OUT)/path.json \
+	  --polyline $(OUT)/path.ply && echo "wrote $(OUT)/path.json and $(OUT)/path.ply"
 
 bench: build
 	@bash bench/run_reduction_bench.sh $(BIN) $(TUM) $(OUT)/bench
 	@bash bench/run_map_bench.sh $(BIN) $(TUM) $(OUT)/map_bench
+	@echo "== planner: times against map size (synthetic rooms, and the map of the shipped frames)"
+	@$(BIN)/planner_bench --map $(OUT)/map_bench/map.ply > $(OUT)/planner_bench.json
+	@echo "wrote $(OUT)/planner_bench.json"
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

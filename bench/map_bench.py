@@ -91,7 +91,7 @@ def main():
     frames = [json.loads(line) for line in open(stats_path)]
     ours = [f for f in frames if "map_faces" in f]
     keyframes = [f for f in ours if f["keyframe"]]
-    scan_paths = sorted(os.path.join(scans_dir, n) for n in os.listdir(scans_dir))
+    scan_paths = sorted(os.path.join(scans_dir, n) for n in os.listdir(scans_dir) if n.startswith("scan_"))
     peer = manifold_unions(scan_paths, args.tolerance)
 
     def med(values):

@@ -38,7 +38,7 @@ enum Option { kOutput = 3000, kStats, kLoad, kEvery, kMaxFrames, kSaveScans, kHe
 struct Arguments {
   std::string folder, output_path, stats_path, load_path;
   std::string
-      save_scans_dir;  // --save-scans: every unioned scan polyhedron, world frame (benchmarks)
+      save_scans_dir;  // --save-scans: unioned (scan_*) and failed (failed_*) scans, world frame
   int every = 1;
   int max_frames = 0;  // 0: all
   pe::ScanOptions scan;
@@ -58,7 +58,8 @@ void printHelp() {
          "  --every N                 use every N-th frame (default 1)\n"
          "  --max-frames N            stop after N frames (default all)\n"
          "  --save-scans DIR          write every unioned scan polyhedron (world frame) as\n"
-         "                            DIR/scan_FRAME.ply (for benchmarks)\n\n"
+         "                            DIR/scan_FRAME.ply, and every rejected one as\n"
+         "                            DIR/failed_FRAME.ply (benchmarks, debugging)\n\n"
       << pe::mapOptionsHelp() << "\n"
       << pe::scanOptionsHelp() << "  (build_map: --target-faces " << kDefaultTargetFaces
       << " unless --limit or --target-faces is given, -f " << 1000 * kDefaultFrontierDistance
@@ -158,9 +159,9 @@ int run(const Arguments& args) {
           pe::scanToPolyhedron(depth, args.scan.intrinsics, frame.T_world_camera, args.scan.config);
       const pe::IntegrationReport report = map.integrate(scan.polyhedron, frame.T_world_camera);
       const pe::MapStats size = map.size();
-      if (report.keyframe && !args.save_scans_dir.empty()) {
-        char name[32];
-        std::snprintf(name, sizeof(name), "/scan_%04zu.ply", i);
+      if ((report.keyframe || !report.ok) && !args.save_scans_dir.empty()) {
+        char name[40];
+        std::snprintf(name, sizeof(name), report.ok ? "/scan_%04zu.ply" : "/failed_%04zu.ply", i);
         pe::writePolyhedronPly(args.save_scans_dir + name, scan.polyhedron,
                                pe::PlyEncoding::kBinaryLittleEndian);
       }

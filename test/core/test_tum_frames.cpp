@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/cli_run.h"
 #include "../common/synthetic_depth.h"
 #include "polyhedral_exploration/core/depth_image.h"
 #include "polyhedral_exploration/core/mesh_validation.h"
@@ -152,28 +153,13 @@ TEST(TumFrames, TheCloudPathGivesTheSamePolyhedronAsTheDepthPath) {
 
 namespace {
 
-struct CliRun {
-  int status = -1;     // exit status, or -1 if killed by a signal
-  std::string output;  // stderr
-};
+using pe::testing::CliRun;
 
 CliRun runCli(const std::string& arguments) {
-  const std::string command =
-      std::string(PE_SCAN_TO_POLYHEDRON) + " " + arguments + " 2>&1 >/dev/null";
-  FILE* pipe = ::popen(command.c_str(), "r");
-  CliRun run;
-  std::array<char, 512> buffer;
-  while (std::fgets(buffer.data(), buffer.size(), pipe) != nullptr) run.output += buffer.data();
-  const int status = ::pclose(pipe);
-  run.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return run;
+  return pe::testing::runCli(PE_SCAN_TO_POLYHEDRON, arguments);
 }
 
-int lines(const std::string& text) {
-  int count = 0;
-  for (char c : text) count += c == '\n';
-  return count;
-}
+int lines(const std::string& text) { return pe::testing::lineCount(text); }
 
 }  // namespace
 

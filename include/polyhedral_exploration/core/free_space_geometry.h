@@ -1,0 +1,71 @@
+// What the planner asks of the world map's geometry: is a point in free space, does a segment stay
+// in it, and does it keep a robot's clearance from every obstacle. AABB trees (CGAL) over the
+// map's faces, world frame, metres.
+#pragma once
+
+#include <CGAL/AABB_face_graph_triangle_primitive.h>
+#include <CGAL/AABB_traits.h>
+#include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
+
+#include <map>
+#include <memory>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "polyhedral_exploration/core/world_map.h"
+
+namespace polyhedral_exploration {
+
+class FreeSpaceGeometry {
+ public:
+  // Copies the faces of `map`'s blocks; the map may change afterwards.
+  explicit FreeSpaceGeometry(const WorldMap& map);
+  ~FreeSpaceGeometry();
+  FreeSpaceGeometry(const FreeSpaceGeometry&) = delete;
+  FreeSpaceGeometry& operator=(const FreeSpaceGeometry&) = delete;
+
+  // Strictly inside the map's free space (inside the closed polyhedron of the block holding p).
+  bool isFree(const Eigen::Vector3d& p) const;
+
+  // The segment crosses or touches no obstacle or frontier face (block walls are passable: free
+  // space continues through them), so with a free end it lies in free space.
+  bool segmentInside(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
+
+  // Every point of the segment is at least `clearance_m` from every obstacle face (exact
+  // segment-triangle distances against the faces near the segment).
+  bool segmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance_m) const;
+
+  // Both of the above: a segment a robot of radius clearance_m may follow.
+  bool segmentSafe(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance_m) const {
+    return segmentInside(a, b) && segmentClear(a, b, clearance_m);
+  }
+
+  // Distance (m) from p to the nearest obstacle face; infinity when the map has none.
+  double obstacleDistance(const Eigen::Vector3d& p) const;
+
+  // The first obstacle or frontier face the segment a -> b crosses, if any (for tests and
+  // reports): false when there is none.
+  bool firstCrossing(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
+                     Eigen::Vector3d* point) const;
+
+  int obstacleFaces() const { return static_cast<int>(obstacle_triangles_.size()); }
+  int frontierFaces() const {
+    return static_cast<int>(surface_triangles_.size()) - obstacleFaces();
+  }
+
+ private:
+  using Triangle = Kernel::Triangle_3;
+  using Primitive = CGAL::AABB_triangle_primitive<Kernel, std::vector<Triangle>::const_iterator>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  struct BlockInside;
+
+  double block_size_;
+  std::vector<Triangle> obstacle_triangles_;  // obstacle faces
+  std::vector<Triangle> surface_triangles_;   // obstacle faces, then frontier faces
+  Tree obstacle_tree_, surface_tree_;
+  std::map<BlockKey, std::unique_ptr<BlockInside>> blocks_;
+};
+
+}  // namespace polyhedral_exploration

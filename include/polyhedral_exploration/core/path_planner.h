@@ -1,0 +1,160 @@
+// The planner (thesis chapter 4, 5.7): the map's free space tetrahedralized, the dual graph of its
+// tetrahedra and frontier faces, and A* on it to the nearest reachable frontier or to a point.
+//
+// Tetrahedralization. CGAL 5.5 has no constrained Delaunay tetrahedralization, and Mesh_3 on a
+// polyhedral domain refines to a size criterion (seconds per map, and its cells still only
+// approximate the faces). We take the 3D Delaunay triangulation of the map's vertices plus one
+// point just inside every frontier face. Its cells are not bound to respect the map's faces, so no
+// cell is trusted to be free: a dual-graph edge is used only if its segment crosses no obstacle or
+// frontier face (AABB tree, exact predicates) and keeps the robot's clearance from every obstacle
+// face (exact segment-triangle distances). The search starts at a point in free space, so every
+// node it reaches is in free space, and every returned path is a chain of such segments.
+//
+// Graph (thesis 4.3.2, 4.4.2): nodes are the cells' centroids and the frontier faces (at the point
+// just inside the face; faces smaller than min_frontier_area are never goals and get no node);
+// edges join cells through shared facets, a frontier face to the cells around its point, and
+// frontier faces sharing an edge; weights are Euclidean lengths. Edges are checked when the search
+// first relaxes them, and remembered.
+//
+// Frames and units: world frame (the map's), metres.
+#pragma once
+
+#include <memory>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "polyhedral_exploration/core/face_type.h"
+#include "polyhedral_exploration/core/free_space_geometry.h"
+#include "polyhedral_exploration/core/world_map.h"
+
+namespace polyhedral_exploration {
+
+struct PlannerConfig {
+  // Metres: no path comes nearer than this to an obstacle face (0: only never crossing one).
+  double robot_radius = 0.2;
+  // Square metres: smaller frontier faces are not goals (and not nodes of the graph).
+  double min_frontier_area = 0.01;
+  // Metres: frontier faces whose centroid is nearer than this to the start are not goals (the
+  // frontier the robot stands at is the one it just came to).
+  double min_goal_distance = 0.5;
+  // Metres: frontier faces whose centroid is this near a blacklisted point are not goals.
+  double blacklist_radius = 0.3;
+  // Metres: a frontier face's node lies this far inside the free space from its centroid.
+  double frontier_offset = 0.01;
+  // Metres: spacing of a grid of extra points (those in free space) added to the triangulation,
+  // so that rooms and doorways have cells of about this size however few vertices bound them.
+  double sample_spacing = 0.3;
+  // Line-of-sight shortcutting of the path found (never through an obstacle or the clearance).
+  bool shortcut = true;
+
+  void validate() const;  // throws std::invalid_argument naming the field
+};
+
+struct PlanRequest {
+  Eigen::Vector3d start = Eigen::Vector3d::Zero();
+  // A point goal instead of the nearest frontier.
+  bool has_goal = false;
+  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
+  // Point goals: A* with the Euclidean distance as heuristic; false: h = 0 (Dijkstra).
+  bool euclidean_heuristic = true;
+  // Frontiers found unreachable before (their centroids).
+  std::vector<Eigen::Vector3d> blacklist;
+};
+
+struct PlanTimes {  // milliseconds
+  // Building the planner (once per map): AABB trees and inside tests of the map's faces, the
+  // Delaunay triangulation (with the points it takes), the dual graph.
+  double geometry_ms = 0.0, tetrahedralize_ms = 0.0, graph_ms = 0.0;
+  double connect_ms = 0.0, search_ms = 0.0, shortcut_ms = 0.0;  // each plan
+  double total() const {
+    return geometry_ms + tetrahedralize_ms + graph_ms + connect_ms + search_ms + shortcut_ms;
+  }
+};
+
+struct PlanResult {
+  std::string goal_type =
+      "none";           // "frontier", "point" or "none" (nothing reachable: not an error)
+  std::string message;  // why "none"; that the start was moved; empty otherwise
+  std::vector<Eigen::Vector3d> path;      // start first; shortcut if configured
+  std::vector<Eigen::Vector3d> raw_path;  // the graph path, before shortcutting
+  double length_m = 0.0;                  // of `path`
+  double raw_length_m = 0.0;              // of `raw_path` (the search's cost)
+  bool start_moved = false;  // the start was not in free space with clearance: path.front() is the
+                             // nearest node that is
+  // The frontier face reached (goal_type "frontier").
+  Eigen::Vector3d frontier_centroid = Eigen::Vector3d::Zero();
+  double frontier_area_m2 = 0.0;
+  FaceType frontier_type = FaceType::kFrontierFar;
+  int expanded = 0;       // nodes taken off the open list
+  int edges_checked = 0;  // edge segments tested against the map during this plan
+  PlanTimes times;
+};
+
+// A node of the dual graph and its neighbours (for tests and visualisation).
+struct PlannerNode {
+  Eigen::Vector3d position;
+  bool frontier = false;  // a frontier face's node, else a cell centroid
+};
+
+class PathPlanner {
+ public:
+  // Builds the tetrahedralization and the graph of `map` (copied: the map may change afterwards).
+  // Throws std::invalid_argument for a bad config and std::runtime_error for a map with a block
+  // that is not a closed polyhedron.
+  PathPlanner(const WorldMap& map, const PlannerConfig& config = PlannerConfig());
+  ~PathPlanner();
+  PathPlanner(const PathPlanner&) = delete;
+  PathPlanner& operator=(const PathPlanner&) = delete;
+
+  // Not thread-safe (edges checked are remembered).
+  PlanResult plan(const PlanRequest& request) const;
+
+  const PlannerConfig& config() const { return config_; }
+  const FreeSpaceGeometry& geometry() const { return *geometry_; }
+  const PlanTimes& buildTimes() const { return build_times_; }
+  int cellCount() const { return cell_count_; }
+  int frontierCount() const { return static_cast<int>(nodes_.size()) - cell_count_; }
+
+  // The graph as the search sees it: nodes, and the neighbours of a node joined to it by an edge
+  // that passes the checks (checked now if not yet).
+  int nodeCount() const { return static_cast<int>(nodes_.size()); }
+  const PlannerNode& node(int i) const { return nodes_[i]; }
+  std::vector<int> usableNeighbours(int i) const;
+  // The nodes a point joins with a usable segment (nearest first, at most 8 of the 64 nearest);
+  // none when p is not in free space with the robot's clearance. The search's start and point
+  // goal are joined to the graph this way.
+  std::vector<int> linkedNodes(const Eigen::Vector3d& p) const;
+  // Whether frontier node i may end a search from `start` (area, distance, blacklist).
+  bool isGoal(int i, const Eigen::Vector3d& start,
+              const std::vector<Eigen::Vector3d>& blacklist) const;
+
+ private:
+  struct Frontier {
+    Eigen::Vector3d centroid;
+    double area_m2;
+    FaceType type;
+  };
+  enum class EdgeState : uint8_t { kUnknown, kUsable, kBlocked };
+
+  bool edgeUsable(int from, int slot) const;
+  bool segmentUsable(const Eigen::Vector3d& a, double clearance_a, const Eigen::Vector3d& b,
+                     double clearance_b) const;
+  double nodeClearance(int i) const;
+  std::vector<Eigen::Vector3d> shortcut(const std::vector<Eigen::Vector3d>& path) const;
+
+  PlannerConfig config_;
+  std::unique_ptr<FreeSpaceGeometry> geometry_;
+  std::vector<PlannerNode> nodes_;
+  std::vector<Frontier> frontiers_;  // node cell_count_ + i
+  int cell_count_ = 0;
+  // Adjacency (CSR): neighbours of node i are targets_[offsets_[i] .. offsets_[i + 1]).
+  std::vector<int> offsets_, targets_;
+  mutable std::vector<EdgeState> edge_state_;  // per CSR slot
+  mutable std::vector<float> node_clearance_;  // metres; NaN: not measured yet
+  mutable int edges_checked_ = 0;
+  PlanTimes build_times_;
+};
+
+}  // namespace polyhedral_exploration

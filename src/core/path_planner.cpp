@@ -1,0 +1,418 @@
+#include "polyhedral_exploration/core/path_planner.h"
+
+#include <CGAL/Delaunay_triangulation_3.h>
+#include <CGAL/Delaunay_triangulation_cell_base_3.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
+#include <CGAL/Triangulation_cell_base_with_info_3.h>
+#include <CGAL/Triangulation_vertex_base_with_info_3.h>
+#include <CGAL/boost/graph/helpers.h>
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <queue>
+#include <sstream>
+#include <stdexcept>
+#include <unordered_map>
+#include <utility>
+
+#include "polyhedral_exploration/core/stage_clock.h"
+
+namespace polyhedral_exploration {
+
+namespace {
+
+namespace PMP = CGAL::Polygon_mesh_processing;
+using VertexBase = CGAL::Triangulation_vertex_base_with_info_3<int, Kernel>;
+using CellBase =
+    CGAL::Triangulation_cell_base_with_info_3<int, Kernel,
+                                              CGAL::Delaunay_triangulation_cell_base_3<Kernel>>;
+using Delaunay =
+    CGAL::Delaunay_triangulation_3<Kernel,
+                                   CGAL::Triangulation_data_structure_3<VertexBase, CellBase>>;
+
+constexpr int kNotFrontier = -1;
+// Metres beyond the robot radius at which obstacle faces get a point in front of them.
+constexpr double kClearanceMargin = 0.02;
+// Candidates a free point is tried against, and links it keeps (nearest first).
+constexpr int kLinkCandidates = 64;
+constexpr int kLinks = 8;
+// Nodes tried, nearest first, when the start is not in free space.
+constexpr int kMoveCandidates = 20000;
+
+Eigen::Vector3d toVector(const Kernel::Point_3& p) { return Eigen::Vector3d(p.x(), p.y(), p.z()); }
+
+std::string formatPoint(const Eigen::Vector3d& p) {
+  std::ostringstream out;
+  out.precision(3);
+  out << std::fixed << "(" << p.x() << " " << p.y() << " " << p.z() << ")";
+  return out.str();
+}
+
+double pathLength(const std::vector<Eigen::Vector3d>& path) {
+  double length = 0.0;
+  for (size_t i = 1; i < path.size(); ++i) length += (path[i] - path[i - 1]).norm();
+  return length;
+}
+
+}  // namespace
+
+void PlannerConfig::validate() const {
+  auto require = [](bool ok, const char* message) {
+    if (!ok) throw std::invalid_argument(message);
+  };
+  require(robot_radius >= 0.0 && std::isfinite(robot_radius),
+          "robot_radius must be a finite number of metres >= 0");
+  require(min_frontier_area >= 0.0 && std::isfinite(min_frontier_area),
+          "min_frontier_area must be >= 0 square metres");
+  require(min_goal_distance >= 0.0 && std::isfinite(min_goal_distance),
+          "min_goal_distance must be >= 0 metres");
+  require(blacklist_radius >= 0.0 && std::isfinite(blacklist_radius),
+          "blacklist_radius must be >= 0 metres");
+  require(frontier_offset > 0.0 && frontier_offset < 1.0,
+          "frontier_offset must be in (0, 1) metres");
+  require(sample_spacing >= 0.05 && std::isfinite(sample_spacing),
+          "sample_spacing must be >= 0.05 metres");
+}
+
+PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : config_(config) {
+  config_.validate();
+  for (const auto& entry : map.blocks()) {
+    if (!CGAL::is_closed(entry.second) || !CGAL::is_triangle_mesh(entry.second)) {
+      std::ostringstream out;
+      out << "map block (" << entry.first.x << ", " << entry.first.y << ", " << entry.first.z
+          << ") is not a closed triangle mesh";
+      throw std::runtime_error(out.str());
+    }
+  }
+  StageClock clock;
+  geometry_ = std::make_unique<FreeSpaceGeometry>(map);
+  build_times_.geometry_ms = clock.lapMs();
+
+  // Points to triangulate: the map's vertices, one point just inside every frontier face, one just
+  // beyond the clearance in front of every obstacle face.
+  const double obstacle_offset = config_.robot_radius + kClearanceMargin;
+  std::vector<std::pair<Kernel::Point_3, int>> points;
+  std::vector<std::pair<int, int>> frontier_pairs;  // frontier faces sharing an edge
+  for (const auto& entry : map.blocks()) {
+    const SurfaceMesh& mesh = entry.second;
+    for (auto v : mesh.vertices()) points.emplace_back(mesh.point(v), kNotFrontier);
+    std::unordered_map<uint32_t, int> frontier_of;  // face index -> frontier index
+    for (auto f : mesh.faces()) {
+      const FaceType type = faceTypeOf(mesh, f);
+      if (type == FaceType::kBlockBoundary) continue;
+      const auto h = mesh.halfedge(f);
+      const Eigen::Vector3d a = toVector(mesh.point(mesh.source(h)));
+      const Eigen::Vector3d b = toVector(mesh.point(mesh.target(h)));
+      const Eigen::Vector3d c = toVector(mesh.point(mesh.target(mesh.next(h))));
+      const Eigen::Vector3d normal = (b - a).cross(c - a);  // outward, |normal| = 2 area
+      const double twice_area = normal.norm();
+      if (!(twice_area > 0.0)) continue;
+      const Eigen::Vector3d centroid = (a + b + c) / 3.0;
+      if (type == FaceType::kObstacle) {
+        // A point just beyond the robot's clearance in front of the face: narrow passages get
+        // nodes the robot fits at, however coarse the grid.
+        const Eigen::Vector3d p = centroid - normal * (obstacle_offset / twice_area);
+        if (geometry_->isFree(p))
+          points.emplace_back(Kernel::Point_3(p.x(), p.y(), p.z()), kNotFrontier);
+        continue;
+      }
+      if (twice_area / 2.0 < config_.min_frontier_area) continue;  // never a goal: no node
+      const Eigen::Vector3d inside = centroid - normal * (config_.frontier_offset / twice_area);
+      frontier_of[static_cast<uint32_t>(f)] = static_cast<int>(frontiers_.size());
+      points.emplace_back(Kernel::Point_3(inside.x(), inside.y(), inside.z()),
+                          static_cast<int>(frontiers_.size()));
+      frontiers_.push_back(Frontier{centroid, twice_area / 2.0, type});
+    }
+    for (const auto& face : frontier_of) {
+      for (auto h :
+           CGAL::halfedges_around_face(mesh.halfedge(SurfaceMesh::Face_index(face.first)), mesh)) {
+        const auto other = frontier_of.find(static_cast<uint32_t>(mesh.face(mesh.opposite(h))));
+        if (other != frontier_of.end() && face.second < other->second)
+          frontier_pairs.emplace_back(face.second, other->second);
+      }
+    }
+  }
+  // The grid points in free space (cell centres of a grid aligned to the origin).
+  const double h = config_.sample_spacing;
+  for (const auto& entry : map.blocks()) {
+    const CGAL::Bbox_3 box = PMP::bbox(entry.second);
+    for (double x = (std::floor(box.xmin() / h) + 0.5) * h; x < box.xmax(); x += h) {
+      for (double y = (std::floor(box.ymin() / h) + 0.5) * h; y < box.ymax(); y += h) {
+        for (double z = (std::floor(box.zmin() / h) + 0.5) * h; z < box.zmax(); z += h) {
+          const Eigen::Vector3d p(x, y, z);
+          if (geometry_->isFree(p)) points.emplace_back(Kernel::Point_3(x, y, z), kNotFrontier);
+        }
+      }
+    }
+  }
+  const Delaunay triangulation(points.begin(), points.end());
+  build_times_.tetrahedralize_ms = clock.lapMs();
+
+  // Nodes: the finite cells' centroids, then the frontier faces' inside points.
+  std::vector<Delaunay::Cell_handle> cells;
+  cells.reserve(triangulation.number_of_finite_cells());
+  for (auto c = triangulation.finite_cells_begin(); c != triangulation.finite_cells_end(); ++c) {
+    c->info() = static_cast<int>(cells.size());
+    cells.push_back(c);
+  }
+  cell_count_ = static_cast<int>(cells.size());
+  nodes_.reserve(cells.size() + frontiers_.size());
+  for (const auto& c : cells) {
+    Eigen::Vector3d centroid = Eigen::Vector3d::Zero();
+    for (int k = 0; k < 4; ++k) centroid += toVector(c->vertex(k)->point());
+    nodes_.push_back(PlannerNode{centroid / 4.0, false});
+  }
+  // Edges (both directions): cells through shared facets, frontier faces to the cells around
+  // their point, frontier faces sharing an edge; then sorted into CSR by a counting sort.
+  std::vector<std::pair<int, int>> edges;
+  edges.reserve(4 * cells.size() + 2 * frontier_pairs.size());
+  for (const auto& c : cells) {
+    for (int k = 0; k < 4; ++k) {
+      const auto n = c->neighbor(k);
+      if (!triangulation.is_infinite(n)) edges.emplace_back(c->info(), n->info());
+    }
+  }
+  std::vector<Eigen::Vector3d> frontier_points(frontiers_.size(), Eigen::Vector3d::Zero());
+  std::vector<Delaunay::Cell_handle> incident;
+  for (auto v = triangulation.finite_vertices_begin(); v != triangulation.finite_vertices_end();
+       ++v) {
+    if (v->info() == kNotFrontier) continue;
+    const int node = cell_count_ + v->info();
+    frontier_points[v->info()] = toVector(v->point());
+    incident.clear();
+    triangulation.incident_cells(v, std::back_inserter(incident));
+    for (const auto& c : incident) {
+      if (triangulation.is_infinite(c)) continue;
+      edges.emplace_back(node, c->info());
+      edges.emplace_back(c->info(), node);
+    }
+  }
+  for (const Eigen::Vector3d& p : frontier_points) nodes_.push_back(PlannerNode{p, true});
+  for (const auto& pair : frontier_pairs) {
+    edges.emplace_back(cell_count_ + pair.first, cell_count_ + pair.second);
+    edges.emplace_back(cell_count_ + pair.second, cell_count_ + pair.first);
+  }
+  offsets_.assign(nodes_.size() + 1, 0);
+  for (const auto& e : edges) ++offsets_[e.first + 1];
+  for (size_t i = 0; i < nodes_.size(); ++i) offsets_[i + 1] += offsets_[i];
+  targets_.resize(edges.size());
+  std::vector<int> fill(offsets_.begin(), offsets_.end() - 1);
+  for (const auto& e : edges) targets_[fill[e.first]++] = e.second;
+  edge_state_.assign(targets_.size(), EdgeState::kUnknown);
+  node_clearance_.assign(nodes_.size(), std::numeric_limits<float>::quiet_NaN());
+  build_times_.graph_ms = clock.lapMs();
+}
+
+PathPlanner::~PathPlanner() = default;
+
+double PathPlanner::nodeClearance(int i) const {
+  if (std::isnan(node_clearance_[i]))
+    node_clearance_[i] = static_cast<float>(geometry_->obstacleDistance(nodes_[i].position));
+  return node_clearance_[i];
+}
+
+bool PathPlanner::segmentUsable(const Eigen::Vector3d& a, double clearance_a,
+                                const Eigen::Vector3d& b, double clearance_b) const {
+  ++edges_checked_;
+  const double radius = config_.robot_radius;
+  if (clearance_a < radius || clearance_b < radius) return false;
+  if (!geometry_->segmentInside(a, b)) return false;
+  // Distance to the obstacles is 1-Lipschitz: no point of the segment is nearer than this.
+  const double guaranteed = 0.5 * (clearance_a + clearance_b - (b - a).norm());
+  return guaranteed >= radius || geometry_->segmentClear(a, b, radius);
+}
+
+bool PathPlanner::edgeUsable(int from, int slot) const {
+  EdgeState& state = edge_state_[slot];
+  if (state == EdgeState::kUnknown) {
+    const int to = targets_[slot];
+    const bool usable = segmentUsable(nodes_[from].position, nodeClearance(from),
+                                      nodes_[to].position, nodeClearance(to));
+    state = usable ? EdgeState::kUsable : EdgeState::kBlocked;
+    // The reverse slot gets the same answer.
+    for (int s = offsets_[to]; s < offsets_[to + 1]; ++s) {
+      if (targets_[s] == from) edge_state_[s] = state;
+    }
+  }
+  return state == EdgeState::kUsable;
+}
+
+std::vector<int> PathPlanner::usableNeighbours(int i) const {
+  std::vector<int> result;
+  for (int s = offsets_[i]; s < offsets_[i + 1]; ++s) {
+    if (edgeUsable(i, s)) result.push_back(targets_[s]);
+  }
+  return result;
+}
+
+bool PathPlanner::isGoal(int i, const Eigen::Vector3d& start,
+                         const std::vector<Eigen::Vector3d>& blacklist) const {
+  if (i < cell_count_ || i >= nodeCount()) return false;
+  const Frontier& frontier = frontiers_[i - cell_count_];
+  if (frontier.area_m2 < config_.min_frontier_area) return false;
+  if ((frontier.centroid - start).norm() < config_.min_goal_distance) return false;
+  for (const auto& p : blacklist) {
+    if ((frontier.centroid - p).norm() <= config_.blacklist_radius) return false;
+  }
+  return true;
+}
+
+std::vector<int> PathPlanner::linkedNodes(const Eigen::Vector3d& p) const {
+  std::vector<int> links;
+  const double clearance = geometry_->obstacleDistance(p);
+  if (!geometry_->isFree(p) || clearance < config_.robot_radius) return links;
+  std::vector<std::pair<double, int>> nearest;
+  nearest.reserve(nodes_.size());
+  for (int i = 0; i < nodeCount(); ++i)
+    nearest.emplace_back((nodes_[i].position - p).squaredNorm(), i);
+  const size_t candidates = std::min<size_t>(kLinkCandidates, nearest.size());
+  std::partial_sort(nearest.begin(), nearest.begin() + candidates, nearest.end());
+  for (size_t k = 0; k < candidates && links.size() < static_cast<size_t>(kLinks); ++k) {
+    const int i = nearest[k].second;
+    if (segmentUsable(p, clearance, nodes_[i].position, nodeClearance(i))) links.push_back(i);
+  }
+  return links;
+}
+
+std::vector<Eigen::Vector3d> PathPlanner::shortcut(const std::vector<Eigen::Vector3d>& path) const {
+  if (path.size() <= 2) return path;
+  std::vector<double> clearance(path.size());
+  for (size_t i = 0; i < path.size(); ++i) clearance[i] = geometry_->obstacleDistance(path[i]);
+  std::vector<Eigen::Vector3d> result{path.front()};
+  size_t i = 0;
+  while (i + 1 < path.size()) {
+    size_t j = path.size() - 1;
+    while (j > i + 1 && !segmentUsable(path[i], clearance[i], path[j], clearance[j])) --j;
+    result.push_back(path[j]);
+    i = j;
+  }
+  return result;
+}
+
+PlanResult PathPlanner::plan(const PlanRequest& request) const {
+  if (!request.start.allFinite()) throw std::invalid_argument("the start is not a finite point");
+  if (request.has_goal && !request.goal.allFinite())
+    throw std::invalid_argument("the goal is not a finite point");
+  PlanResult result;
+  StageClock clock;
+  edges_checked_ = 0;
+  const int n = nodeCount();
+  const int source = n, target = n + 1;  // virtual nodes: the start, the point goal
+
+  // Join the start (or, if it is not in free space with clearance, the nearest node that is).
+  Eigen::Vector3d start = request.start;
+  std::vector<int> start_links = linkedNodes(start);
+  if (start_links.empty()) {
+    std::vector<std::pair<double, int>> nearest;
+    for (int i = 0; i < cell_count_; ++i)
+      nearest.emplace_back((nodes_[i].position - start).squaredNorm(), i);
+    const size_t candidates = std::min<size_t>(kMoveCandidates, nearest.size());
+    std::partial_sort(nearest.begin(), nearest.begin() + candidates, nearest.end());
+    for (size_t k = 0; k < candidates && start_links.empty(); ++k) {
+      const int i = nearest[k].second;
+      if (nodeClearance(i) >= config_.robot_radius && geometry_->isFree(nodes_[i].position))
+        start_links.push_back(i);
+    }
+    if (start_links.empty()) {
+      result.message = "no node of the map is in free space with " +
+                       std::to_string(config_.robot_radius) + " m clearance";
+      result.times.connect_ms = clock.lapMs();
+      return result;
+    }
+    const Eigen::Vector3d moved = nodes_[start_links.front()].position;
+    result.start_moved = true;
+    result.message = "the start " + formatPoint(start) + " is not in free space with " +
+                     std::to_string(config_.robot_radius) + " m clearance; starting from the " +
+                     "nearest free node " + formatPoint(moved) + ", " +
+                     std::to_string((moved - start).norm()) + " m away";
+    start = moved;
+  }
+  std::vector<int> goal_links;
+  if (request.has_goal) {
+    goal_links = linkedNodes(request.goal);
+    if (goal_links.empty()) {
+      result.message = "the goal " + formatPoint(request.goal) + " is not in free space with " +
+                       std::to_string(config_.robot_radius) + " m clearance";
+      result.times.connect_ms = clock.lapMs();
+      return result;
+    }
+  }
+  std::vector<char> joins_goal(request.has_goal ? n : 0, 0);
+  for (int i : goal_links) joins_goal[i] = 1;
+  result.times.connect_ms = clock.lapMs();
+
+  // A* (h = 0 towards the nearest frontier: Dijkstra, stopping at the first goal taken).
+  auto position = [&](int i) -> const Eigen::Vector3d& {
+    return i == source ? start : (i == target ? request.goal : nodes_[i].position);
+  };
+  auto heuristic = [&](int i) {
+    return request.has_goal && request.euclidean_heuristic ? (position(i) - request.goal).norm()
+                                                           : 0.0;
+  };
+  std::vector<double> cost(n + 2, std::numeric_limits<double>::infinity());
+  std::vector<int> parent(n + 2, -1);
+  std::vector<char> closed(n + 2, 0);
+  using Entry = std::pair<double, int>;  // (cost + heuristic, node)
+  std::priority_queue<Entry, std::vector<Entry>, std::greater<Entry>> open;
+  auto relax = [&](int from, int to) {
+    const double c = cost[from] + (position(to) - position(from)).norm();
+    if (c < cost[to]) {
+      cost[to] = c;
+      parent[to] = from;
+      open.emplace(c + heuristic(to), to);
+    }
+  };
+  cost[source] = 0.0;
+  open.emplace(heuristic(source), source);
+  int reached = -1;
+  while (!open.empty()) {
+    const int u = open.top().second;
+    open.pop();
+    if (closed[u]) continue;
+    closed[u] = 1;
+    ++result.expanded;
+    if (u == target || (!request.has_goal && isGoal(u, start, request.blacklist))) {
+      reached = u;
+      break;
+    }
+    if (u == source) {
+      for (int v : start_links) relax(source, v);
+      continue;
+    }
+    for (int s = offsets_[u]; s < offsets_[u + 1]; ++s) {
+      const int v = targets_[s];
+      if (!closed[v] && edgeUsable(u, s)) relax(u, v);
+    }
+    if (request.has_goal && joins_goal[u]) relax(u, target);
+  }
+  result.times.search_ms = clock.lapMs();
+  result.edges_checked = edges_checked_;
+  if (reached < 0) {
+    result.message += std::string(result.message.empty() ? "" : "; ") +
+                      (request.has_goal ? "the goal is not reachable" : "no reachable frontier");
+    return result;
+  }
+  for (int i = reached; i >= 0; i = parent[i]) {
+    if (result.raw_path.empty() || position(i) != result.raw_path.back())
+      result.raw_path.push_back(position(i));
+  }
+  std::reverse(result.raw_path.begin(), result.raw_path.end());
+  result.raw_length_m = pathLength(result.raw_path);
+  if (request.has_goal) {
+    result.goal_type = "point";
+  } else {
+    const Frontier& frontier = frontiers_[reached - cell_count_];
+    result.goal_type = "frontier";
+    result.frontier_centroid = frontier.centroid;
+    result.frontier_area_m2 = frontier.area_m2;
+    result.frontier_type = frontier.type;
+  }
+  result.path = config_.shortcut ? shortcut(result.raw_path) : result.raw_path;
+  result.length_m = pathLength(result.path);
+  result.edges_checked = edges_checked_;
+  result.times.shortcut_ms = clock.lapMs();
+  return result;
+}
+
+}  // namespace polyhedral_exploration
