@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <queue>
 #include <sstream>
@@ -47,6 +48,12 @@ std::string formatPoint(const Eigen::Vector3d& p) {
   out.precision(3);
   out << std::fixed << "(" << p.x() << " " << p.y() << " " << p.z() << ")";
   return out.str();
+}
+
+std::string formatMetres(double metres) {
+  char text[32];
+  std::snprintf(text, sizeof(text), "%.2f m", metres);
+  return text;
 }
 
 double pathLength(const std::vector<Eigen::Vector3d>& path) {
@@ -316,16 +323,16 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
     }
     if (start_links.empty()) {
       result.message = "no node of the map is in free space with " +
-                       std::to_string(config_.robot_radius) + " m clearance";
+                       formatMetres(config_.robot_radius) + " clearance";
       result.times.connect_ms = clock.lapMs();
       return result;
     }
     const Eigen::Vector3d moved = nodes_[start_links.front()].position;
     result.start_moved = true;
     result.message = "the start " + formatPoint(start) + " is not in free space with " +
-                     std::to_string(config_.robot_radius) + " m clearance; starting from the " +
+                     formatMetres(config_.robot_radius) + " clearance; starting from the " +
                      "nearest free node " + formatPoint(moved) + ", " +
-                     std::to_string((moved - start).norm()) + " m away";
+                     formatMetres((moved - start).norm()) + " away";
     start = moved;
   }
   std::vector<int> goal_links;
@@ -333,7 +340,7 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
     goal_links = linkedNodes(request.goal);
     if (goal_links.empty()) {
       result.message = "the goal " + formatPoint(request.goal) + " is not in free space with " +
-                       std::to_string(config_.robot_radius) + " m clearance";
+                       formatMetres(config_.robot_radius) + " clearance";
       result.times.connect_ms = clock.lapMs();
       return result;
     }
