@@ -52,11 +52,11 @@ pe::WorldMap roomRow(int rooms) {
 
 struct Case {
   std::string name;
-  int map_faces = 0, cells = 0, frontier_faces = 0, expanded = 0, edges_checked = 0;
-  double geometry_ms = 1e300, tetrahedralize_ms = 1e300, graph_ms = 1e300, plan_ms = 1e300,
-         length_m = 0.0;
+  int map_faces = 0, cells = 0, frontier_nodes = 0, expanded = 0, edges_checked = 0;
+  double geometry_ms = 1e300, points_ms = 1e300, tetrahedralize_ms = 1e300, graph_ms = 1e300,
+         plan_ms = 1e300, length_m = 0.0;
   std::string goal_type;
-  double total() const { return geometry_ms + tetrahedralize_ms + graph_ms + plan_ms; }
+  double total() const { return geometry_ms + points_ms + tetrahedralize_ms + graph_ms + plan_ms; }
 };
 
 Case measure(const std::string& name, const pe::WorldMap& map, const Eigen::Vector3d& start,
@@ -68,12 +68,12 @@ Case measure(const std::string& name, const pe::WorldMap& map, const Eigen::Vect
     const pe::PathPlanner planner(map);
     const pe::PlanResult result = planner.plan(pe::PlanRequest{start});
     c.geometry_ms = std::min(c.geometry_ms, planner.buildTimes().geometry_ms);
+    c.points_ms = std::min(c.points_ms, planner.buildTimes().points_ms);
     c.tetrahedralize_ms = std::min(c.tetrahedralize_ms, planner.buildTimes().tetrahedralize_ms);
     c.graph_ms = std::min(c.graph_ms, planner.buildTimes().graph_ms);
-    c.plan_ms = std::min(
-        c.plan_ms, result.times.connect_ms + result.times.search_ms + result.times.shortcut_ms);
+    c.plan_ms = std::min(c.plan_ms, result.times.total());
     c.cells = planner.cellCount();
-    c.frontier_faces = planner.frontierCount();
+    c.frontier_nodes = planner.frontierCount();
     c.expanded = result.expanded;
     c.edges_checked = result.edges_checked;
     c.goal_type = result.goal_type;
@@ -108,21 +108,23 @@ int main(int argc, char** argv) {
       if (map.keyframes().empty()) throw std::runtime_error(map_path + ": no keyframes");
       cases.push_back(measure("shipped frames", map, map.keyframes().back().translation(), repeat));
     }
-    std::fprintf(stderr, "%-15s %8s %8s %9s %8s %8s %8s %8s %8s %9s %8s\n", "map", "faces", "cells",
-                 "frontiers", "geometry", "tetra", "graph", "plan", "total", "expanded", "goal");
+    std::fprintf(stderr, "%-15s %8s %8s %9s %8s %8s %8s %8s %8s %8s %9s %8s\n", "map", "faces",
+                 "cells", "frontiers", "geometry", "points", "tetra", "graph", "plan", "total",
+                 "expanded", "goal");
     pe::JsonWriter json;
     json.beginObject().field("repeat", repeat).key("cases").beginArray();
     for (const Case& c : cases) {
-      std::fprintf(stderr, "%-15s %8d %8d %9d %8.1f %8.1f %8.1f %8.1f %8.1f %9d %8s\n",
-                   c.name.c_str(), c.map_faces, c.cells, c.frontier_faces, c.geometry_ms,
-                   c.tetrahedralize_ms, c.graph_ms, c.plan_ms, c.total(), c.expanded,
+      std::fprintf(stderr, "%-15s %8d %8d %9d %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9d %8s\n",
+                   c.name.c_str(), c.map_faces, c.cells, c.frontier_nodes, c.geometry_ms,
+                   c.points_ms, c.tetrahedralize_ms, c.graph_ms, c.plan_ms, c.total(), c.expanded,
                    c.goal_type.c_str());
       json.beginObject()
           .field("map", c.name)
           .field("map_faces", c.map_faces)
           .field("cells", c.cells)
-          .field("frontier_faces", c.frontier_faces)
+          .field("frontier_nodes", c.frontier_nodes)
           .field("geometry_ms", c.geometry_ms)
+          .field("points_ms", c.points_ms)
           .field("tetrahedralize_ms", c.tetrahedralize_ms)
           .field("graph_ms", c.graph_ms)
           .field("plan_ms", c.plan_ms)

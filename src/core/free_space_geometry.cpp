@@ -110,32 +110,4 @@ double FreeSpaceGeometry::obstacleDistance(const Eigen::Vector3d& p) const {
   return std::sqrt(obstacle_tree_.squared_distance(toPoint(p)));
 }
 
-bool FreeSpaceGeometry::firstCrossing(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                      Eigen::Vector3d* point) const {
-  if (surface_triangles_.empty() || a == b) return false;
-  const Kernel::Segment_3 segment(toPoint(a), toPoint(b));
-  std::vector<Tree::Intersection_and_primitive_id<Kernel::Segment_3>::Type> hits;
-  surface_tree_.all_intersections(segment, std::back_inserter(hits));
-  double best = std::numeric_limits<double>::infinity();
-  for (const auto& hit : hits) {
-    Kernel::Point_3 q;
-    if (const auto* p = boost::get<Kernel::Point_3>(&hit.first)) {
-      q = *p;
-    } else if (const auto* s = boost::get<Kernel::Segment_3>(&hit.first)) {
-      q = CGAL::squared_distance(segment.source(), s->source()) <
-                  CGAL::squared_distance(segment.source(), s->target())
-              ? s->source()
-              : s->target();
-    } else {
-      continue;
-    }
-    const double d = CGAL::squared_distance(segment.source(), q);
-    if (d < best) {
-      best = d;
-      *point = Eigen::Vector3d(q.x(), q.y(), q.z());
-    }
-  }
-  return std::isfinite(best);
-}
-
 }  // namespace polyhedral_exploration

@@ -9,6 +9,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <limits>
 #include <queue>
@@ -54,6 +55,21 @@ std::string formatMetres(double metres) {
   char text[32];
   std::snprintf(text, sizeof(text), "%.2f m", metres);
   return text;
+}
+
+// A fixed offset in [-1, 1]^3 for grid cell (i, j, k) (a hash: the same map gives the same graph).
+Eigen::Vector3d gridJitter(int64_t i, int64_t j, int64_t k) {
+  uint64_t x = static_cast<uint64_t>(i) * 0x9E3779B97F4A7C15ull ^
+               static_cast<uint64_t>(j) * 0xC2B2AE3D27D4EB4Full ^
+               static_cast<uint64_t>(k) * 0x165667B19E3779F9ull;
+  Eigen::Vector3d offset;
+  for (int axis = 0; axis < 3; ++axis) {
+    x ^= x >> 33;  // splitmix64-style mixing
+    x *= 0xFF51AFD7ED558CCDull;
+    x ^= x >> 29;
+    offset[axis] = static_cast<double>(x >> 11) / static_cast<double>(1ull << 53) * 2.0 - 1.0;
+  }
+  return offset;
 }
 
 double pathLength(const std::vector<Eigen::Vector3d>& path) {
@@ -140,19 +156,26 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
       }
     }
   }
-  // The grid points in free space (cell centres of a grid aligned to the origin).
+  // The grid points in free space: cell centres of a grid aligned to the origin, each moved by a
+  // fixed pseudo-random fifth of the spacing at most (a regular grid is the Delaunay
+  // triangulation's worst case: eight cospherical points per cell send every predicate to exact
+  // arithmetic).
   const double h = config_.sample_spacing;
   for (const auto& entry : map.blocks()) {
     const CGAL::Bbox_3 box = PMP::bbox(entry.second);
-    for (double x = (std::floor(box.xmin() / h) + 0.5) * h; x < box.xmax(); x += h) {
-      for (double y = (std::floor(box.ymin() / h) + 0.5) * h; y < box.ymax(); y += h) {
-        for (double z = (std::floor(box.zmin() / h) + 0.5) * h; z < box.zmax(); z += h) {
-          const Eigen::Vector3d p(x, y, z);
-          if (geometry_->isFree(p)) points.emplace_back(Kernel::Point_3(x, y, z), kNotFrontier);
+    const auto first = [h](double lo) { return static_cast<int64_t>(std::floor(lo / h)); };
+    for (int64_t i = first(box.xmin()); (i + 0.5) * h < box.xmax(); ++i) {
+      for (int64_t j = first(box.ymin()); (j + 0.5) * h < box.ymax(); ++j) {
+        for (int64_t k = first(box.zmin()); (k + 0.5) * h < box.zmax(); ++k) {
+          const Eigen::Vector3d p = (Eigen::Vector3d(i, j, k).array() + 0.5).matrix() * h +
+                                    gridJitter(i, j, k) * (0.2 * h);
+          if (geometry_->isFree(p))
+            points.emplace_back(Kernel::Point_3(p.x(), p.y(), p.z()), kNotFrontier);
         }
       }
     }
   }
+  build_times_.points_ms = clock.lapMs();
   const Delaunay triangulation(points.begin(), points.end());
   build_times_.tetrahedralize_ms = clock.lapMs();
 

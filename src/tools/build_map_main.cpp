@@ -33,7 +33,7 @@ constexpr int kDefaultTargetFaces = 1294;  // the thesis's map experiment
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kDefaultFrontierDistance = 4.0;
 
-enum Option { kOutput = 3000, kStats, kLoad, kEvery, kMaxFrames, kSaveScans, kHelp };
+enum Option { kOutput = 3000, kStats, kLoad, kEvery, kMaxFrames, kSaveScans };
 
 struct Arguments {
   std::string folder, output_path, stats_path, load_path;
@@ -74,50 +74,41 @@ Arguments parseArguments(int argc, char** argv) {
                                  {"load", required_argument, nullptr, kLoad},
                                  {"every", required_argument, nullptr, kEvery},
                                  {"max-frames", required_argument, nullptr, kMaxFrames},
-                                 {"save-scans", required_argument, nullptr, kSaveScans},
-                                 {"help", no_argument, nullptr, kHelp}};
+                                 {"save-scans", required_argument, nullptr, kSaveScans}};
   pe::appendScanLongOptions(&options);
   pe::appendMapLongOptions(&options);
-  options.push_back({nullptr, 0, nullptr, 0});
-  const std::string short_options = std::string(":h") + pe::kScanShortOptions;
-  opterr = 0;
-  int code;
-  while ((code = getopt_long(argc, argv, short_options.c_str(), options.data(), nullptr)) != -1) {
-    if (pe::applyScanOption(code, optarg, &args.scan)) continue;
-    if (pe::applyMapOption(code, optarg, &args.map)) continue;
+  auto apply = [&](int code, const char* value) {
+    if (pe::applyScanOption(code, value, &args.scan)) return true;
+    if (pe::applyMapOption(code, value, &args.map)) return true;
     switch (code) {
       case kOutput:
-        args.output_path = optarg;
-        break;
+        args.output_path = value;
+        return true;
       case kStats:
-        args.stats_path = optarg;
-        break;
+        args.stats_path = value;
+        return true;
       case kLoad:
-        args.load_path = optarg;
-        break;
+        args.load_path = value;
+        return true;
       case kSaveScans:
-        args.save_scans_dir = optarg;
-        break;
+        args.save_scans_dir = value;
+        return true;
       case kEvery:
-        args.every = pe::parseIntOption("--every", optarg);
+        args.every = pe::parseIntOption("--every", value);
         if (args.every < 1) throw pe::UsageError("--every must be >= 1");
-        break;
+        return true;
       case kMaxFrames:
-        args.max_frames = pe::parseIntOption("--max-frames", optarg);
+        args.max_frames = pe::parseIntOption("--max-frames", value);
         if (args.max_frames < 0) throw pe::UsageError("--max-frames must be >= 0");
-        break;
-      case 'h':
-      case kHelp:
-        printHelp();
-        std::exit(0);
-      case ':':
-        throw pe::UsageError(std::string("option ") + argv[optind - 1] + " needs a value");
+        return true;
       default:
-        throw pe::UsageError(std::string("unknown option ") + argv[optind - 1]);
+        return false;
     }
-  }
-  if (optind + 1 != argc) throw pe::UsageError("give exactly one TUM folder");
-  args.folder = argv[optind];
+  };
+  const int first_operand =
+      pe::parseCommandLine(argc, argv, options, pe::kScanShortOptions, printHelp, apply);
+  if (first_operand + 1 != argc) throw pe::UsageError("give exactly one TUM folder");
+  args.folder = argv[first_operand];
   args.scan.finish(kDefaultTargetFaces);
   if (!args.scan.frontier_distance_given)
     args.scan.config.preparation.frontier_distance = kDefaultFrontierDistance;

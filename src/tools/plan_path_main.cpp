@@ -30,8 +30,7 @@ enum Option {
   kBlacklist,
   kNoHeuristic,
   kOutput,
-  kPolyline,
-  kHelp
+  kPolyline
 };
 
 struct Arguments {
@@ -81,52 +80,44 @@ Arguments parseArguments(int argc, char** argv) {
                                  {"blacklist", required_argument, nullptr, kBlacklist},
                                  {"no-heuristic", no_argument, nullptr, kNoHeuristic},
                                  {"output", required_argument, nullptr, kOutput},
-                                 {"polyline", required_argument, nullptr, kPolyline},
-                                 {"help", no_argument, nullptr, kHelp}};
+                                 {"polyline", required_argument, nullptr, kPolyline}};
   pe::appendPlannerLongOptions(&options);
-  options.push_back({nullptr, 0, nullptr, 0});
-  opterr = 0;
-  int code;
-  while ((code = getopt_long(argc, argv, ":h", options.data(), nullptr)) != -1) {
-    if (pe::applyPlannerOption(code, optarg, &args.planner)) continue;
+  auto apply = [&](int code, const char* value) {
+    if (pe::applyPlannerOption(code, value, &args.planner)) return true;
     switch (code) {
       case kMap:
-        args.map_path = optarg;
-        break;
+        args.map_path = value;
+        return true;
       case kStart:
-        args.start = parsePoint("--start", optarg);
+        args.start = parsePoint("--start", value);
         args.has_start = true;
-        break;
+        return true;
       case kFromLastKeyframe:
         args.from_last_keyframe = true;
-        break;
+        return true;
       case kGoal:
-        args.goal = parsePoint("--goal", optarg);
+        args.goal = parsePoint("--goal", value);
         args.has_goal = true;
-        break;
+        return true;
       case kBlacklist:
-        args.blacklist.push_back(parsePoint("--blacklist", optarg));
-        break;
+        args.blacklist.push_back(parsePoint("--blacklist", value));
+        return true;
       case kNoHeuristic:
         args.euclidean_heuristic = false;
-        break;
+        return true;
       case kOutput:
-        args.output_path = optarg;
-        break;
+        args.output_path = value;
+        return true;
       case kPolyline:
-        args.polyline_path = optarg;
-        break;
-      case 'h':
-      case kHelp:
-        printHelp();
-        std::exit(0);
-      case ':':
-        throw pe::UsageError(std::string("option ") + argv[optind - 1] + " needs a value");
+        args.polyline_path = value;
+        return true;
       default:
-        throw pe::UsageError(std::string("unknown option ") + argv[optind - 1]);
+        return false;
     }
-  }
-  if (optind != argc) throw pe::UsageError(std::string("unexpected argument ") + argv[optind]);
+  };
+  const int first_operand = pe::parseCommandLine(argc, argv, options, "", printHelp, apply);
+  if (first_operand != argc)
+    throw pe::UsageError(std::string("unexpected argument ") + argv[first_operand]);
   if (args.map_path.empty()) throw pe::UsageError("--map is required");
   if (args.has_start == args.from_last_keyframe)
     throw pe::UsageError("give one of --start and --from-last-keyframe");
@@ -182,10 +173,9 @@ int run(const Arguments& args) {
   request.euclidean_heuristic = args.euclidean_heuristic;
   request.blacklist = args.blacklist;
   const pe::PlanResult result = planner.plan(request);
-  pe::PlanTimes times = result.times;
-  times.geometry_ms = planner.buildTimes().geometry_ms;
-  times.tetrahedralize_ms = planner.buildTimes().tetrahedralize_ms;
-  times.graph_ms = planner.buildTimes().graph_ms;
+  const pe::PlannerBuildTimes& build = planner.buildTimes();
+  const pe::PlanTimes& times = result.times;
+  const double total_ms = build.total() + times.total();
 
   pe::JsonWriter json;
   json.beginObject().field("map", args.map_path).key("start");
@@ -215,20 +205,21 @@ int run(const Arguments& args) {
       .key("graph")
       .beginObject()
       .field("cells", planner.cellCount())
-      .field("frontier_faces", planner.frontierCount())
+      .field("frontier_nodes", planner.frontierCount())
       .field("obstacle_faces", planner.geometry().obstacleFaces())
       .endObject()
       .key("times_ms")
       .beginObject()
       .field("load", load_ms)
-      .field("geometry", times.geometry_ms)
-      .field("tetrahedralize", times.tetrahedralize_ms)
-      .field("graph", times.graph_ms)
+      .field("geometry", build.geometry_ms)
+      .field("points", build.points_ms)
+      .field("tetrahedralize", build.tetrahedralize_ms)
+      .field("graph", build.graph_ms)
       .field("connect", times.connect_ms)
       .field("search", times.search_ms)
       .field("shortcut", times.shortcut_ms)
       .endObject()
-      .field("total_ms", times.total())
+      .field("total_ms", total_ms)
       .endObject();
   if (!args.output_path.empty()) {
     std::ofstream out(args.output_path);
@@ -244,13 +235,13 @@ int run(const Arguments& args) {
   }
   std::printf("; %d nodes expanded, %d edges checked\n", result.expanded, result.edges_checked);
   if (!result.message.empty()) std::printf("  note        %s\n", result.message.c_str());
-  std::printf("  graph       %d cells, %d frontier faces, %d obstacle faces\n", planner.cellCount(),
+  std::printf("  graph       %d cells, %d frontier nodes, %d obstacle faces\n", planner.cellCount(),
               planner.frontierCount(), planner.geometry().obstacleFaces());
   std::printf(
-      "  time        geometry %.1f, tetrahedralize %.1f, graph %.1f, connect %.1f, search %.1f, "
-      "shortcut %.1f = %.1f ms (load %.1f ms)\n",
-      times.geometry_ms, times.tetrahedralize_ms, times.graph_ms, times.connect_ms, times.search_ms,
-      times.shortcut_ms, times.total(), load_ms);
+      "  time        geometry %.1f, points %.1f, tetrahedralize %.1f, graph %.1f, connect %.1f, "
+      "search %.1f, shortcut %.1f = %.1f ms (load %.1f ms)\n",
+      build.geometry_ms, build.points_ms, build.tetrahedralize_ms, build.graph_ms, times.connect_ms,
+      times.search_ms, times.shortcut_ms, total_ms, load_ms);
   return 0;
 }
 

@@ -25,7 +25,7 @@ namespace {
 
 constexpr const char* kProgram = "scan_to_polyhedron";
 
-enum Option { kDepth = 2000, kPcd, kPose, kOutput, kStats, kAscii, kNoEvaluate, kHelp };
+enum Option { kDepth = 2000, kPcd, kPose, kOutput, kStats, kAscii, kNoEvaluate };
 
 struct Arguments {
   pe::ScanOptions scan;
@@ -62,49 +62,40 @@ Arguments parseArguments(int argc, char** argv) {
                                  {"output", required_argument, nullptr, kOutput},
                                  {"stats", required_argument, nullptr, kStats},
                                  {"ascii", no_argument, nullptr, kAscii},
-                                 {"no-evaluate", no_argument, nullptr, kNoEvaluate},
-                                 {"help", no_argument, nullptr, kHelp}};
+                                 {"no-evaluate", no_argument, nullptr, kNoEvaluate}};
   pe::appendScanLongOptions(&options);
-  options.push_back({nullptr, 0, nullptr, 0});
-  const std::string short_options = std::string(":h") + pe::kScanShortOptions;
-  opterr = 0;
-  int code;
-  while ((code = getopt_long(argc, argv, short_options.c_str(), options.data(), nullptr)) != -1) {
-    if (pe::applyScanOption(code, optarg, &args.scan)) continue;
+  auto apply = [&](int code, const char* value) {
+    if (pe::applyScanOption(code, value, &args.scan)) return true;
     switch (code) {
       case kDepth:
-        args.depth_path = optarg;
-        break;
+        args.depth_path = value;
+        return true;
       case kPcd:
-        args.pcd_path = optarg;
-        break;
+        args.pcd_path = value;
+        return true;
       case kPose:
-        args.pose_text = optarg;
-        break;
+        args.pose_text = value;
+        return true;
       case kOutput:
-        args.output_path = optarg;
-        break;
+        args.output_path = value;
+        return true;
       case kStats:
-        args.stats_path = optarg;
-        break;
+        args.stats_path = value;
+        return true;
       case kAscii:
         args.ascii = true;
-        break;
+        return true;
       case kNoEvaluate:
         args.evaluate = false;
-        break;
-      case 'h':
-      case kHelp:
-        printHelp();
-        std::exit(0);
-      case ':':
-        throw pe::UsageError(std::string("option ") + argv[optind - 1] + " needs a value");
+        return true;
       default:
-        throw pe::UsageError(std::string("unknown option ") + argv[optind - 1]);
+        return false;
     }
-  }
-  if (optind < argc)
-    throw pe::UsageError(std::string("unexpected argument '") + argv[optind] + "'");
+  };
+  const int first_operand =
+      pe::parseCommandLine(argc, argv, options, pe::kScanShortOptions, printHelp, apply);
+  if (first_operand < argc)
+    throw pe::UsageError(std::string("unexpected argument '") + argv[first_operand] + "'");
   if (args.depth_path.empty() == args.pcd_path.empty()) {
     throw pe::UsageError("give exactly one of --depth FILE.png or --pcd FILE.pcd");
   }

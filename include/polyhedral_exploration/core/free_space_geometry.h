@@ -37,23 +37,10 @@ class FreeSpaceGeometry {
   // segment-triangle distances against the faces near the segment).
   bool segmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance_m) const;
 
-  // Both of the above: a segment a robot of radius clearance_m may follow.
-  bool segmentSafe(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance_m) const {
-    return segmentInside(a, b) && segmentClear(a, b, clearance_m);
-  }
-
   // Distance (m) from p to the nearest obstacle face; infinity when the map has none.
   double obstacleDistance(const Eigen::Vector3d& p) const;
 
-  // The first obstacle or frontier face the segment a -> b crosses, if any (for tests and
-  // reports): false when there is none.
-  bool firstCrossing(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                     Eigen::Vector3d* point) const;
-
   int obstacleFaces() const { return static_cast<int>(obstacle_triangles_.size()); }
-  int frontierFaces() const {
-    return static_cast<int>(surface_triangles_.size()) - obstacleFaces();
-  }
 
  private:
   using Triangle = Kernel::Triangle_3;
@@ -63,7 +50,7 @@ class FreeSpaceGeometry {
 
   double block_size_;
   std::vector<Triangle> obstacle_triangles_;  // obstacle faces
-  std::vector<Triangle> surface_triangles_;   // obstacle faces, then frontier faces
+  std::vector<Triangle> surface_triangles_;   // obstacle and frontier faces
   Tree obstacle_tree_, surface_tree_;
   std::map<BlockKey, std::unique_ptr<BlockInside>> blocks_;
 };

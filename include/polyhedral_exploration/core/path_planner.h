@@ -63,14 +63,21 @@ struct PlanRequest {
   std::vector<Eigen::Vector3d> blacklist;
 };
 
-struct PlanTimes {  // milliseconds
-  // Building the planner (once per map): AABB trees and inside tests of the map's faces, the
-  // Delaunay triangulation (with the points it takes), the dual graph.
-  double geometry_ms = 0.0, tetrahedralize_ms = 0.0, graph_ms = 0.0;
-  double connect_ms = 0.0, search_ms = 0.0, shortcut_ms = 0.0;  // each plan
-  double total() const {
-    return geometry_ms + tetrahedralize_ms + graph_ms + connect_ms + search_ms + shortcut_ms;
-  }
+// Building the planner, once per map (milliseconds).
+struct PlannerBuildTimes {
+  double geometry_ms = 0.0;        // AABB trees and inside tests of the map's faces
+  double points_ms = 0.0;          // choosing the points to triangulate (grid inside tests)
+  double tetrahedralize_ms = 0.0;  // the Delaunay triangulation
+  double graph_ms = 0.0;           // nodes and CSR adjacency
+  double total() const { return geometry_ms + points_ms + tetrahedralize_ms + graph_ms; }
+};
+
+// Each plan (milliseconds).
+struct PlanTimes {
+  double connect_ms = 0.0;   // joining the start (and a point goal) to the graph
+  double search_ms = 0.0;    // A*, with the edge checks it triggers
+  double shortcut_ms = 0.0;  // line-of-sight shortcutting
+  double total() const { return connect_ms + search_ms + shortcut_ms; }
 };
 
 struct PlanResult {
@@ -113,8 +120,9 @@ class PathPlanner {
 
   const PlannerConfig& config() const { return config_; }
   const FreeSpaceGeometry& geometry() const { return *geometry_; }
-  const PlanTimes& buildTimes() const { return build_times_; }
+  const PlannerBuildTimes& buildTimes() const { return build_times_; }
   int cellCount() const { return cell_count_; }
+  // Frontier faces with a node (those of at least min_frontier_area).
   int frontierCount() const { return static_cast<int>(nodes_.size()) - cell_count_; }
 
   // The graph as the search sees it: nodes, and the neighbours of a node joined to it by an edge
@@ -126,9 +134,6 @@ class PathPlanner {
   // none when p is not in free space with the robot's clearance. The search's start and point
   // goal are joined to the graph this way.
   std::vector<int> linkedNodes(const Eigen::Vector3d& p) const;
-  // Whether frontier node i may end a search from `start` (area, distance, blacklist).
-  bool isGoal(int i, const Eigen::Vector3d& start,
-              const std::vector<Eigen::Vector3d>& blacklist) const;
 
  private:
   struct Frontier {
@@ -138,6 +143,9 @@ class PathPlanner {
   };
   enum class EdgeState : uint8_t { kUnknown, kUsable, kBlocked };
 
+  // Whether frontier node i may end a search from `start` (area, distance, blacklist).
+  bool isGoal(int i, const Eigen::Vector3d& start,
+              const std::vector<Eigen::Vector3d>& blacklist) const;
   bool edgeUsable(int from, int slot) const;
   bool segmentUsable(const Eigen::Vector3d& a, double clearance_a, const Eigen::Vector3d& b,
                      double clearance_b) const;
@@ -154,7 +162,7 @@ class PathPlanner {
   mutable std::vector<EdgeState> edge_state_;  // per CSR slot
   mutable std::vector<float> node_clearance_;  // metres; NaN: not measured yet
   mutable int edges_checked_ = 0;
-  PlanTimes build_times_;
+  PlannerBuildTimes build_times_;
 };
 
 }  // namespace polyhedral_exploration

@@ -1,6 +1,8 @@
 // Strict parsing of command-line values: a bad value is a usage error naming the option.
 #pragma once
 
+#include <getopt.h>
+
 #include <cerrno>
 #include <cmath>
 #include <cstdio>
@@ -8,6 +10,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 namespace polyhedral_exploration {
 
@@ -35,6 +38,33 @@ inline int parseIntOption(const std::string& option, const char* text) {
     throw UsageError(option + " expects an integer, got '" + text + "'");
   }
   return static_cast<int>(value);
+}
+
+// The tools' getopt_long loop. `options` is the tool's long-option table (not terminated; --help is
+// added here), `short_options` its short options (without the leading ':' and 'h', added here).
+// apply(code, value) handles one option and returns false for a code it does not know. -h and
+// --help call print_help() and exit 0; a missing value or an unknown option throws UsageError
+// naming it. Returns the index in argv of the first operand.
+template <class Apply>
+int parseCommandLine(int argc, char** argv, std::vector<option> options,
+                     const std::string& short_options, void (*print_help)(), Apply&& apply) {
+  options.push_back({"help", no_argument, nullptr, 'h'});
+  options.push_back({nullptr, 0, nullptr, 0});
+  const std::string shorts = ":h" + short_options;
+  opterr = 0;
+  optind = 1;
+  int code;
+  while ((code = getopt_long(argc, argv, shorts.c_str(), options.data(), nullptr)) != -1) {
+    if (code == 'h') {
+      print_help();
+      std::exit(0);
+    }
+    if (code == ':') throw UsageError(std::string("option ") + argv[optind - 1] + " needs a value");
+    if (code == '?' || !apply(code, optarg)) {
+      throw UsageError(std::string("unknown option ") + argv[optind - 1]);
+    }
+  }
+  return optind;
 }
 
 // Runs a tool's body and turns what it throws into the tools' exit codes, with one line on stderr:
