@@ -8,14 +8,24 @@ if(NOT CMAKE_BUILD_TYPE)
 endif()
 add_compile_options(-Wall -Wextra)
 
-find_package(catkin REQUIRED)
+find_package(catkin REQUIRED COMPONENTS
+  geometry_msgs message_generation nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
+  tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(PNG REQUIRED)
 
+catkin_python_setup()
+add_message_files(FILES PolyhedralMap.msg ScanStats.msg)
+add_service_files(FILES LoadMap.srv SaveMap.srv)
+generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  CATKIN_DEPENDS
+    geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
+    tf2_ros visualization_msgs
   DEPENDS CGAL EIGEN3 PNG
 )
 
@@ -32,6 +42,7 @@ add_library(${PROJECT_NAME}_core
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
   src/core/map_io.cpp
+  src/core/mapping_pipeline.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
   src/core/path_planner.cpp
@@ -39,6 +50,7 @@ add_library(${PROJECT_NAME}_core
   src/core/ply_io.cpp
   src/core/polyhedron.cpp
   src/core/rigid_pose.cpp
+  src/core/rounding_repair.cpp
   src/core/scan_grid.cpp
   src/core/scan_to_polyhedron.cpp
   src/core/surface_distance.cpp
@@ -53,6 +65,7 @@ set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE 
 add_library(${PROJECT_NAME}_tools STATIC
   src/tools/map_options.cpp src/tools/planner_options.cpp src/tools/scan_options.cpp)
 target_link_libraries(${PROJECT_NAME}_tools PUBLIC ${PROJECT_NAME}_core)
+set_target_properties(${PROJECT_NAME}_tools PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 add_executable(scan_to_polyhedron src/tools/scan_to_polyhedron_main.cpp)
 target_link_libraries(scan_to_polyhedron ${PROJECT_NAME}_tools)
@@ -63,6 +76,13 @@ target_link_libraries(build_map ${PROJECT_NAME}_tools)
 add_executable(plan_path src/tools/plan_path_main.cpp)
 target_link_libraries(plan_path ${PROJECT_NAME}_tools)
 
+# ---- ROS: the mapper nodelet (conversions, parameters, TF, publishing) -------------------------
+add_library(${PROJECT_NAME}_nodelets
+  src/ros/mapper_nodelet.cpp src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_tools ${catkin_LIBRARIES})
+add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+
 # ---- benchmarks (not tests) ----------------------------------------------------------------------
 add_executable(reduction_bench bench/reduction_bench.cpp)
 target_link_libraries(reduction_bench ${PROJECT_NAME}_tools)
@@ -70,7 +90,7 @@ add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench ${PROJECT_NAME}_tools)
 
 # ---- install ------------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
@@ -78,6 +98,10 @@ install(TARGETS build_map plan_path planner_bench reduction_bench scan_to_polyhe
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
+install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
+catkin_install_python(PROGRAMS scripts/play_tum scripts/rviz_screenshot scripts/tum_to_bag
+  DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -------------------------------------------------------------------------------------
 if(CATKIN_ENABLE_TESTING)
@@ -95,6 +119,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_scan_polyhedron.cpp
     test/core/test_io.cpp
     test/core/test_tum_frames.cpp
+    test/core/test_rounding_repair.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
   )
@@ -104,4 +129,16 @@ if(CATKIN_ENABLE_TESTING)
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
     PE_PLAN_PATH="$<TARGET_FILE:plan_path>")
   add_dependencies(test_core scan_to_polyhedron plan_path)
+
+  # ROS: the pipeline on the shipped frames (tum_to_bag, lockstep playback) and bad input; the
+  # launch files.
+  find_package(rostest REQUIRED)
+  find_package(roslaunch REQUIRED)
+  add_rostest(test/ros/mapper_pipeline.test ARGS tum_folder:=${PE_TUM_DIR}
+    DEPENDENCIES ${PROJECT_NAME}_nodelets)
+  add_rostest(test/ros/rviz_screenshot.test ARGS tum_folder:=${PE_TUM_DIR}
+    DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
+  roslaunch_add_file_check(launch/mapper.launch)
+  roslaunch_add_file_check(launch/kinect.launch)
+  roslaunch_add_file_check(launch/tum_bag.launch bag:=none.bag)
 endif()

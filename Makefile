@@ -20,7 +20,8 @@ deps:
 build: deps
 	@mkdir -p $(WS)/src
 	@ln -sfn $(REPO) $(WS)/src/polyhedral_exploration
-	@cd $(WS) && catkin_make -DCMAKE_BUILD_TYPE=Release -j$(JOBS) > $(WS)/build.log 2>&1 \
+	@cd $(WS) && catkin_make -DCMAKE_BUILD_TYPE=Release -DPython3_EXECUTABLE=/usr/bin/python3 \
+	    -DPYTHON_EXECUTABLE=/usr/bin/python3 -j$(JOBS) > $(WS)/build.log 2>&1 \
 	  || { tail -n 60 $(WS)/build.log; echo "build failed: full log in $(WS)/build.log"; exit 1; }
 	@echo "built in $(WS) (log: $(WS)/build.log)"
 
@@ -42,6 +43,7 @@ demo: build
 	@echo "== plan_path from the last camera position to the nearest reachable frontier"
 	@$(BIN)/plan_path --map $(OUT)/map.ply --from-last-keyframe --output $(OUT)/path.json \
 	  --polyline $(OUT)/path.ply && echo "wrote $(OUT)/path.json and $(OUT)/path.ply"
+	@bash tools/ros_demo.sh $(DEVEL) $(TUM) $(OUT)/ros
 
 bench: build
 	@bash bench/run_reduction_bench.sh $(BIN) $(TUM) $(OUT)/bench

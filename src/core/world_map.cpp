@@ -1,6 +1,7 @@
 #include "polyhedral_exploration/core/world_map.h"
 
 #include "polyhedral_exploration/core/block_simplification.h"
+#include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -165,11 +166,15 @@ Defect findDefect(const SurfaceMesh& mesh) {
   for (Face f : mesh.faces()) {
     // Degenerate exactly, or so thin that its normal vanishes in double precision (the planner and
     // every consumer of the map compute normals in doubles).
-    const auto h = mesh.halfedge(f);
-    const Kernel::Vector_3 normal =
-        CGAL::cross_product(mesh.point(mesh.target(h)) - mesh.point(mesh.source(h)),
-                            mesh.point(mesh.target(mesh.next(h))) - mesh.point(mesh.source(h)));
-    if (!PMP::is_degenerate_triangle_face(f, mesh) && normal.squared_length() != 0.0) continue;
+    // From every corner: which corner a consumer starts from changes the rounding.
+    bool vanishes = false;
+    for (auto h : CGAL::halfedges_around_face(mesh.halfedge(f), mesh)) {
+      const Kernel::Vector_3 normal =
+          CGAL::cross_product(mesh.point(mesh.target(h)) - mesh.point(mesh.source(h)),
+                              mesh.point(mesh.target(mesh.next(h))) - mesh.point(mesh.source(h)));
+      vanishes = vanishes || normal.squared_length() == 0.0;
+    }
+    if (!PMP::is_degenerate_triangle_face(f, mesh) && !vanishes) continue;
     if (defect.reason.empty()) defect.reason = "the result has a degenerate face";
     defect.degenerate_faces = true;
     for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
@@ -265,6 +270,7 @@ struct StageTimes {
   int simplifications_dropped = 0;
   int frozen_regions = 0;  // places where the simplification was held back to keep the block valid
   int exact_operations = 0;  // operations redone with exact constructions
+  int rounding_repairs = 0;  // rounded exact results whose crossings were pushed apart
 };
 
 template <class Mesh>
@@ -346,9 +352,17 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     // away, the block checked, then simplified like any other. (Simplifying the exact mesh first
     // would remove more of what rounding breaks, but CGAL 5.5's edge collapse crashed on some exact
     // corefinement results.)
+    out.collect_garbage();
     SurfaceMesh rounded = convertMesh<ExactMesh, SurfaceMesh>(out);
     snapWalls(key, block_size, &rounded);
     Defect defect = findDefect(rounded);
+    if (!defect.reason.empty()) {
+      std::vector<ExactKernel::Point_3> exact;
+      exact.reserve(out.number_of_vertices());
+      for (auto v : out.vertices()) exact.push_back(out.point(v));
+      if (pushApartRoundedCrossings(exact, &rounded)) ++times->rounding_repairs;
+      defect = findDefect(rounded);
+    }
     if (defect.degenerate_faces) {
       PMP::remove_degenerate_faces(rounded);
       rounded.collect_garbage();
@@ -501,20 +515,11 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     report.status = "the sensor pose is not finite";
     return report;
   }
-  for (size_t k = 0; k < keyframes_.size(); ++k) {
-    const double distance = (keyframes_[k].translation() - sensor_world).norm();
-    const double angle_deg =
-        Eigen::AngleAxisd(keyframes_[k].linear().transpose() * T_world_sensor.linear()).angle() *
-        180.0 / M_PI;
-    if (distance < config_.keyframe_distance && angle_deg < config_.keyframe_angle) {
-      char status[128];
-      std::snprintf(status, sizeof(status),
-                    "ok: no new view (%.0f mm and %.1f deg from keyframe %zu)", 1000 * distance,
-                    angle_deg, k);
-      report.ok = true;
-      report.status = status;
-      return report;
-    }
+  std::string known_view;
+  if (!isNewView(T_world_sensor, &known_view)) {
+    report.ok = true;
+    report.status = "ok: " + known_view;
+    return report;
   }
   std::vector<std::pair<BlockKey, SurfaceMesh>> changed;
   const double size = config_.block_size;
@@ -522,14 +527,19 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     for (const auto& v : scan_world.vertices) {
       if (!v.allFinite()) throw Rejected("the scan has a non-finite vertex");
     }
-    // The scan, perturbed for retry k by a little extra erosion.
+    // The scan, perturbed for retry k: shrunk by a little more, and shifted by half that much.
+    // (Shrinking alone slides vertices along their rays, which leaves the side faces in their
+    // planes through the sensor; the shift moves those too.)
     auto scanMesh = [&](int attempt) {
       const double extra[6] = {0.0, 0.001, 0.003, 0.009, 0.027, 0.081};
+      const double shrink = extra[std::min(attempt, 5)];
+      const Eigen::Vector3d shift = 0.5 * shrink * Eigen::Vector3d(0.48, 0.64, 0.6).normalized();
       SurfaceMesh mesh;
       try {
-        mesh = toSurfaceMesh(erode(scan_world, sensor_world,
-                                   config_.scan_erosion + extra[std::min(attempt, 5)],
-                                   config_.far_frontier_erosion));
+        Polyhedron perturbed = erode(scan_world, sensor_world, config_.scan_erosion + shrink,
+                                     config_.far_frontier_erosion);
+        for (Eigen::Vector3d& v : perturbed.vertices) v += shift;
+        mesh = toSurfaceMesh(perturbed);
       } catch (const std::exception& error) {
         throw Rejected(std::string("the scan is not a polyhedron: ") + error.what());
       }
@@ -616,6 +626,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
                   clip.simplifications_dropped + merge.simplifications_dropped;
               report.frozen_regions += clip.frozen_regions + merge.frozen_regions;
               report.exact_operations += clip.exact_operations + merge.exact_operations;
+              report.rounding_repairs += clip.rounding_repairs + merge.rounding_repairs;
               report.union_ms += merge.boolean_ms;
               report.simplify_ms += merge.simplify_ms;
               report.validate_ms += merge.validate_ms;
@@ -650,6 +661,26 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   report.ok = true;
   report.status = "ok";
   return report;
+}
+
+bool WorldMap::isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why) const {
+  const Eigen::Vector3d sensor_world = T_world_sensor.translation();
+  for (size_t k = 0; k < keyframes_.size(); ++k) {
+    const double distance = (keyframes_[k].translation() - sensor_world).norm();
+    const double angle_deg =
+        Eigen::AngleAxisd(keyframes_[k].linear().transpose() * T_world_sensor.linear()).angle() *
+        180.0 / M_PI;
+    if (distance < config_.keyframe_distance && angle_deg < config_.keyframe_angle) {
+      if (why) {
+        char text[128];
+        std::snprintf(text, sizeof(text), "no new view (%.0f mm and %.1f deg from keyframe %zu)",
+                      1000 * distance, angle_deg, k);
+        *why = text;
+      }
+      return false;
+    }
+  }
+  return true;
 }
 
 MapStats WorldMap::size() const {

@@ -12,6 +12,7 @@
 
 #include "polyhedral_exploration/core/depth_image.h"
 #include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/mapping_pipeline.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
@@ -125,8 +126,10 @@ int run(const Arguments& args) {
   args.map.validate();
   args.scan.config.validate();
   const pe::TumSequence sequence = pe::readTumSequence(args.folder);
-  pe::WorldMap map =
-      args.load_path.empty() ? pe::WorldMap(args.map) : pe::loadMap(args.load_path, args.map);
+  pe::MappingPipeline pipeline(args.scan.config, args.load_path.empty()
+                                                     ? pe::WorldMap(args.map)
+                                                     : pe::loadMap(args.load_path, args.map));
+  const pe::WorldMap& map = pipeline.map();
   std::vector<const pe::TumFrame*> frames;
   for (size_t i = 0; i < sequence.frames.size(); i += args.every)
     frames.push_back(&sequence.frames[i]);
@@ -145,23 +148,43 @@ int run(const Arguments& args) {
     pe::JsonWriter line;
     line.beginObject().field("frame", static_cast<int>(i)).field("stamp", frame.stamp);
     try {
+      std::string known_view;
+      if (!map.isNewView(frame.T_world_camera, &known_view)) {
+        // The map would not union this view: no scan is computed for it.
+        const pe::MapStats size = map.size();
+        line.field("scan_ms", 0.0)
+            .field("union_ms", 0.0)
+            .field("simplify_ms", 0.0)
+            .field("map_blocks", size.blocks)
+            .field("map_faces", size.faces)
+            .field("map_vertices", size.vertices)
+            .field("map_bytes", size.bytes)
+            .field("keyframe", false)
+            .field("union_status", "ok: " + known_view)
+            .endObject();
+        if (stats.is_open()) stats << line.str() << "\n";
+        progress.update(static_cast<int>(i + 1), "| known view");
+        continue;
+      }
       const pe::DepthImage depth = pe::readTumDepthPng(frame.depth_path, args.scan.depth_scale);
-      const pe::ScanPolyhedronResult scan =
-          pe::scanToPolyhedron(depth, args.scan.intrinsics, frame.T_world_camera, args.scan.config);
-      const pe::IntegrationReport report = map.integrate(scan.polyhedron, frame.T_world_camera);
+      pe::Polyhedron scan;
+      const pe::FrameReport frame_report =
+          pipeline.process(depth, args.scan.intrinsics, frame.T_world_camera, &scan);
+      const pe::IntegrationReport& report = frame_report.integration;
       const pe::MapStats size = map.size();
-      if ((report.keyframe || !report.ok) && !args.save_scans_dir.empty()) {
+      if (frame_report.scanned && !args.save_scans_dir.empty()) {
         char name[40];
-        std::snprintf(name, sizeof(name), report.ok ? "/scan_%04zu.ply" : "/failed_%04zu.ply", i);
-        pe::writePolyhedronPly(args.save_scans_dir + name, scan.polyhedron,
+        std::snprintf(name, sizeof(name), frame_report.ok ? "/scan_%04zu.ply" : "/failed_%04zu.ply",
+                      i);
+        pe::writePolyhedronPly(args.save_scans_dir + name, scan,
                                pe::PlyEncoding::kBinaryLittleEndian);
       }
-      scan_ms.push_back(scan.times.total());
+      scan_ms.push_back(frame_report.scan_times.total());
       union_ms.push_back(report.clip_ms + report.union_ms);
       simplify_ms.push_back(report.simplify_ms);
-      failed += report.ok ? 0 : 1;
-      line.field("scan_ms", scan.times.total())
-          .field("scan_faces", scan.polyhedron.faceCount())
+      failed += frame_report.ok ? 0 : 1;
+      line.field("scan_ms", frame_report.scan_times.total())
+          .field("scan_faces", frame_report.scan_faces)
           .field("clip_ms", report.clip_ms)
           .field("union_ms", report.clip_ms + report.union_ms)
           .field("simplify_ms", report.simplify_ms)
@@ -177,10 +200,11 @@ int run(const Arguments& args) {
           .field("simplifications_dropped", report.simplifications_dropped)
           .field("frozen_regions", report.frozen_regions)
           .field("exact_operations", report.exact_operations)
-          .field("union_status", report.status);
+          .field("rounding_repairs", report.rounding_repairs)
+          .field("union_status", frame_report.status);
       char detail[96];
       std::snprintf(detail, sizeof(detail), "| map %d faces | union %.0f ms%s", size.faces,
-                    report.clip_ms + report.union_ms, report.ok ? "" : " | FAILED");
+                    report.clip_ms + report.union_ms, frame_report.ok ? "" : " | FAILED");
       progress.update(static_cast<int>(i + 1), detail);
     } catch (const std::exception& error) {  // an unreadable frame is skipped, counted and reported
       ++unreadable;
@@ -195,7 +219,9 @@ int run(const Arguments& args) {
   std::printf("%s: %zu frames integrated (%d failed unions, %d unreadable, %d without a pose)\n",
               kProgram, frames.size() - unreadable - failed, failed, unreadable,
               sequence.frames_without_pose);
-  std::printf("  per frame   median scan %.1f ms, union %.1f ms, simplify %.1f ms\n",
+  std::printf("  new views   %zu of the frames were scanned (the rest repeat a keyframe's view)\n",
+              scan_ms.size());
+  std::printf("  per view    median scan %.1f ms, union %.1f ms, simplify %.1f ms\n",
               median(scan_ms), median(union_ms), median(simplify_ms));
   std::printf(
       "  map         %d blocks, %d faces, %d vertices, %.2f MB; obstacle %.2f m^2, frontier %.2f "

@@ -57,6 +57,14 @@ bool applyMapOption(int code, const char* argument, WorldMapConfig* config) {
   return true;
 }
 
+std::vector<std::pair<std::string, double*>> mapNumberFields(WorldMapConfig* config) {
+  std::vector<std::pair<std::string, double*>> fields;
+  for (const MapSwitch& entry : kMapSwitches) {
+    if (entry.field != nullptr) fields.emplace_back(entry.name, &(config->*entry.field));
+  }
+  return fields;
+}
+
 std::string mapOptionsHelp() {
   const WorldMapConfig defaults;
   std::string text = "Map switches (long names = ROS parameter names, '-' as '_'):\n";

@@ -54,6 +54,14 @@ bool applyPlannerOption(int code, const char* argument, PlannerConfig* config) {
   return true;
 }
 
+std::vector<std::pair<std::string, double*>> plannerNumberFields(PlannerConfig* config) {
+  std::vector<std::pair<std::string, double*>> fields;
+  for (const PlannerSwitch& entry : kPlannerSwitches) {
+    if (entry.field != nullptr) fields.emplace_back(entry.name, &(config->*entry.field));
+  }
+  return fields;
+}
+
 std::string plannerOptionsHelp() {
   const PlannerConfig defaults;
   std::string text = "Planner switches (long names = ROS parameter names, '-' as '_'):\n";

@@ -188,9 +188,9 @@ struct RoomScans {
   }
 };
 
-// The bar is no failed union at all; today a few scans of this room are rejected (1 of 100 when
-// this was written: rounding the union of near-coincident walls leaves crossing
-// faces). A rejected scan must leave the map valid, which is what this test guards.
+// The bar is no failed union at all; today 1 of these 100 scans is rejected (the exact union
+// leaves block-wall faces a few nanometres off their wall, which rounding and every retry keep
+// crossing). A rejected scan must leave the map valid, which is what this test guards.
 TEST(WorldMap, HundredSyntheticScansStayValid) {
   const RoomScans room;
   WorldMapConfig config;
@@ -206,7 +206,7 @@ TEST(WorldMap, HundredSyntheticScansStayValid) {
     }
     if (k % 25 == 24) expectValidBlocks(map);
   }
-  EXPECT_LE(failed, 10);
+  EXPECT_LE(failed, 3);
   // The room is 4 x 3 x 4 m minus the boxes; the map never claims more than that free space
   // (frontier caps pulled in, obstacles measured) plus the reduction's error.
   const MapStats stats = map.stats();
@@ -285,28 +285,33 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
   }
 }
 
-// The first 60 shipped real frames, as build_map takes them (keyframe rule on: 9 of them are new
-// views), integrate with no failed union and leave every block valid. Over all 200 frames a few
-// unions still fail (see the issue note); a rejected scan must leave the map valid.
-TEST(WorldMapTum, FirstSixtyShippedFramesIntegrateWithoutFailure) {
+// All 200 shipped real frames, as build_map takes them: the keyframe rule picks the new views
+// (scans are computed only for those), every one of them integrates without a failed union, and
+// every block is valid at the end.
+TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   const TumSequence sequence = readTumSequence(PE_TUM_DIR);
-  ASSERT_GE(sequence.frames.size(), 60u);
+  ASSERT_EQ(sequence.frames.size(), 200u);
   ScanToPolyhedronConfig config;
   config.reduction.target_faces = 1294;
   config.reduction.limit = std::numeric_limits<double>::infinity();  // stop at the face target only
   config.preparation.frontier_distance = 4.0;                        // as build_map
   WorldMap map;
-  int keyframes = 0;
-  for (size_t i = 0; i < 60; ++i) {
+  int keyframes = 0, repairs = 0;
+  for (size_t i = 0; i < sequence.frames.size(); ++i) {
     const TumFrame& frame = sequence.frames[i];
+    if (!map.isNewView(frame.T_world_camera)) continue;
     const DepthImage depth = readTumDepthPng(frame.depth_path);
     const Polyhedron scan =
         scanToPolyhedron(depth, PinholeIntrinsics(), frame.T_world_camera, config).polyhedron;
     const IntegrationReport report = map.integrate(scan, frame.T_world_camera);
     EXPECT_TRUE(report.ok) << "frame " << i << ": " << report.status;
+    EXPECT_TRUE(report.keyframe || !report.ok) << "frame " << i << ": a new view is unioned";
+    EXPECT_FALSE(map.isNewView(frame.T_world_camera)) << "frame " << i << ": now a known view";
     keyframes += report.keyframe ? 1 : 0;
+    repairs += report.rounding_repairs;
   }
-  EXPECT_GE(keyframes, 5);
+  std::printf("%d keyframes, %d rounded unions repaired\n", keyframes, repairs);
+  EXPECT_GE(keyframes, 12);
   expectValidBlocks(map);
   EXPECT_GT(map.stats().obstacle_area_m2, 1.0);
 }

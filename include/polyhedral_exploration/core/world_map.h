@@ -13,9 +13,10 @@
 // corefinement visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of
 // the two operands coincide, obstacle beats frontier, and free space through a wall beats both),
 // checks the result (closed, manifold, no degenerate face, free of self-intersections; on failure
-// the operation is redone with exact constructions and rounded, then with the scan shrunk a
-// little), and re-simplifies it by edge collapse (block_simplification.h). All blocks change
-// together or none does: a scan that fails anywhere leaves the map exactly as it was and is
+// the operation is redone with exact constructions and rounded, vertices that rounding put on the
+// wrong side of a nearly coplanar face pushed back to the exact side; failing that, redone with the
+// scan shrunk a little), and re-simplifies it by edge collapse (block_simplification.h). All blocks
+// change together or none does: a scan that fails anywhere leaves the map exactly as it was and is
 // reported with the reason.
 #pragma once
 
@@ -68,7 +69,8 @@ struct WorldMapConfig {
   double keyframe_distance = 0.10;
   double keyframe_angle = 10.0;
   // Failed unions are retried with the scan shrunk towards the sensor by a little more (1, 3, 9,
-  // 27, 81 mm): the failures come from near-coincident surfaces, which a perturbation separates.
+  // 27, 81 mm) and shifted by half that: the failures come from near-coincident surfaces, which a
+  // perturbation separates.
   int union_retries = 5;
 
   void validate() const;
@@ -95,6 +97,7 @@ struct IntegrationReport {
   int simplifications_dropped = 0;  // re-simplifications discarded because they broke validity
   int frozen_regions = 0;           // places the re-simplification left alone to keep blocks valid
   int exact_operations = 0;         // booleans redone with exact constructions
+  int rounding_repairs = 0;         // of them, rounded results whose crossings were pushed apart
   double clip_ms = 0.0;             // scan pieces per block
   double union_ms = 0.0;            // corefinement unions
   double simplify_ms = 0.0;         // re-simplification
@@ -121,6 +124,11 @@ class WorldMap {
   // report says why it was refused.
   IntegrationReport integrate(const Polyhedron& scan_world,
                               const Eigen::Isometry3d& T_world_sensor);
+
+  // Whether integrate() would union a scan from this sensor pose (the keyframe rule): callers may
+  // skip computing the scans of views the map already has. `why` (if given) says which keyframe
+  // the view repeats.
+  bool isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why = nullptr) const;
 
   // Counts and memory only (cheap: no areas or volume).
   MapStats size() const;

@@ -5,6 +5,7 @@
 #include <getopt.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "polyhedral_exploration/core/world_map.h"
@@ -18,5 +19,9 @@ void appendMapLongOptions(std::vector<option>* options);
 bool applyMapOption(int code, const char* argument, WorldMapConfig* config);
 // Help text of the map switches, with the defaults.
 std::string mapOptionsHelp();
+
+// The number-valued fields of `config` by switch name ("block-size", ...; union_retries, an
+// integer, is left out), for the other front ends: the ROS parameters take these names with '_'.
+std::vector<std::pair<std::string, double*>> mapNumberFields(WorldMapConfig* config);
 
 }  // namespace polyhedral_exploration

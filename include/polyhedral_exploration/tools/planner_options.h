@@ -5,6 +5,7 @@
 #include <getopt.h>
 
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "polyhedral_exploration/core/path_planner.h"
@@ -18,5 +19,10 @@ void appendPlannerLongOptions(std::vector<option>* options);
 bool applyPlannerOption(int code, const char* argument, PlannerConfig* config);
 // Help text of the planner switches, with the defaults.
 std::string plannerOptionsHelp();
+
+// The number-valued fields of `config` by switch name ("robot-radius", ...; the flag
+// --no-shortcut is left out), for the other front ends: the ROS parameters take these names with
+// '_'.
+std::vector<std::pair<std::string, double*>> plannerNumberFields(PlannerConfig* config);
 
 }  // namespace polyhedral_exploration

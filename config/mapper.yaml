@@ -1,0 +1,43 @@
+# Parameters of the mapper nodelet (private, ~name). Names are the core config fields' and the
+# command-line tools' long switches ('-' as '_'); values here are the defaults (build_map's).
+
+# Scan -> polyhedron (thesis -c -o -f -m)
+crop: 0                       # pixels cut from every side of the frame
+connect_origin: true          # false: thesis -o, no closing faces (then nothing can be unioned)
+frontier_distance: 4.0        # metres: missing data is re-projected to this distance (thesis -f/1000)
+method: 3                     # contribution value: 0 LSQ, 1 centroid, 2 plane distance, 3 quadric
+target_faces: 1294            # reduce each frame's grid mesh to this many faces
+# limit: 0.01                 # metres: stop at this contribution instead (alone: no face target)
+min_depth: 0.05               # metres: nearer depths count as missing
+fill_holes: 64                # fill missing-data components of at most this many pixels
+occlusion_angle: 89.0         # degrees: faces seen more grazing are frontier-occlusion
+occlusion_min_faces: 40       # ... in connected groups of at least this many faces
+max_type_change: 0.01         # share of faces whose type the reduction may change
+value_band: 0.3               # remove vertices within a factor 1 + this of the lowest value
+
+# World map
+block_size: 4.0               # metres, edge of the cubic blocks
+simplify_tolerance: 0.01      # metres, re-simplification bound near obstacles
+frontier_simplify_tolerance: 0.05  # metres, ... of frontier and block-wall faces
+scan_erosion: 0.0             # metres: each scan shrunk towards its sensor
+far_frontier_erosion: 0.3     # metres: the far frontier pulled in by this much more
+change_tolerance: 0.05        # metres: a block is updated only where a scan extends it by more
+min_change_area: 0.02         # square metres: ... over at least this area
+keyframe_distance: 0.1        # metres: a scan is unioned only this far ...
+keyframe_angle: 10.0          # degrees: ... or this much turned from every earlier view
+union_retries: 5              # retries of a failed union with a perturbed scan
+
+# Planner (thesis -t)
+use_tetra_planner: true       # plan from the camera to the nearest reachable frontier each frame
+robot_radius: 0.2             # metres: clearance from every obstacle face
+min_frontier_area: 0.01       # square metres: smaller frontier faces are not goals
+min_goal_distance: 0.5        # metres: nearer frontier faces are not goals
+blacklist_radius: 0.3         # metres
+frontier_offset: 0.01         # metres: a frontier node lies this far inside the free space
+sample_spacing: 0.3           # metres: grid of extra points in free space
+shortcut: true                # line-of-sight shortcutting of the path
+
+# ROS
+world_frame: world            # the map's frame (a leading '/' is dropped)
+tf_timeout: 1.0               # seconds
+load_map: ""                  # a saved map (PLY) to start from

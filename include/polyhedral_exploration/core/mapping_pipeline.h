@@ -1,0 +1,49 @@
+// One depth frame through the whole mapping pipeline: the keyframe rule, scan -> polyhedron
+// (world frame), union into the world map. The one place the command-line tools and the ROS
+// nodelet share, so both do exactly the same work per frame.
+#pragma once
+
+#include <string>
+
+#include <Eigen/Geometry>
+
+#include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/pinhole_intrinsics.h"
+#include "polyhedral_exploration/core/scan_to_polyhedron.h"
+#include "polyhedral_exploration/core/world_map.h"
+
+namespace polyhedral_exploration {
+
+struct FrameReport {
+  bool ok = false;       // integrated, or skipped as a view the map already has
+  bool scanned = false;  // a new view: its polyhedron was computed
+  // "ok", "ok: no new view (...)", or why the frame was rejected (the map is then unchanged).
+  std::string status;
+  ScanStageTimes scan_times;
+  int scan_faces = 0;
+  IntegrationReport integration;
+  double totalMs() const { return scan_times.total() + integration.total_ms(); }
+};
+
+class MappingPipeline {
+ public:
+  // Continues `map` (empty, or loaded). Throws std::invalid_argument (naming the field) for a bad
+  // scan configuration.
+  MappingPipeline(const ScanToPolyhedronConfig& scan_config, WorldMap map);
+
+  // A depth frame taken from T_world_camera (optical frame). Never throws for bad data: the
+  // report says why the frame was rejected, and the map is then exactly as it was. `scan_world`,
+  // if given, receives the scan polyhedron of a new view (world frame).
+  FrameReport process(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
+                      const Eigen::Isometry3d& T_world_camera, Polyhedron* scan_world = nullptr);
+
+  WorldMap& map() { return map_; }
+  const WorldMap& map() const { return map_; }
+  const ScanToPolyhedronConfig& scanConfig() const { return scan_config_; }
+
+ private:
+  ScanToPolyhedronConfig scan_config_;
+  WorldMap map_;
+};
+
+}  // namespace polyhedral_exploration

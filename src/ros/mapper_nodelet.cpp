@@ -1,0 +1,235 @@
+// Nodelet polyhedral_exploration/mapper: organized clouds of a depth camera -> scan polyhedra ->
+// the world map -> a path to the nearest reachable frontier. A thin adapter: conversions, TF,
+// parameters and publishing; the work is MappingPipeline's and PathPlanner's (core, no ROS).
+#include <memory>
+#include <mutex>
+#include <string>
+
+#include <nodelet/nodelet.h>
+#include <ros/ros.h>
+#include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/PointCloud2.h>
+#include <std_srvs/Trigger.h>
+#include <tf2_ros/buffer.h>
+#include <tf2_ros/transform_listener.h>
+#include <visualization_msgs/MarkerArray.h>
+#include <pluginlib/class_list_macros.hpp>
+
+#include "polyhedral_exploration/LoadMap.h"
+#include "polyhedral_exploration/PolyhedralMap.h"
+#include "polyhedral_exploration/SaveMap.h"
+#include "polyhedral_exploration/ScanStats.h"
+#include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/mapping_pipeline.h"
+#include "polyhedral_exploration/core/path_planner.h"
+#include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/ros/mapper_parameters.h"
+#include "polyhedral_exploration/ros/ros_conversions.h"
+
+namespace polyhedral_exploration {
+
+class MapperNodelet : public nodelet::Nodelet {
+ private:
+  void onInit() override {
+    ros::NodeHandle& nh = getMTNodeHandle();
+    ros::NodeHandle& private_nh = getMTPrivateNodeHandle();
+    try {
+      params_ = readMapperParameters(private_nh);
+      WorldMap map(params_.map);
+      if (!params_.load_map.empty()) map = loadMap(params_.load_map, params_.map);
+      pipeline_ = std::make_unique<MappingPipeline>(params_.scan, std::move(map));
+    } catch (const std::exception& error) {
+      NODELET_FATAL("mapper not started: %s", error.what());
+      return;
+    }
+    tf_buffer_ = std::make_unique<tf2_ros::Buffer>(ros::Duration(30.0));
+    tf_listener_ = std::make_unique<tf2_ros::TransformListener>(*tf_buffer_, nh);
+
+    map_markers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("map_markers", 1, true);
+    frontiers_pub_ = nh.advertise<visualization_msgs::MarkerArray>("frontiers", 1, true);
+    path_pub_ = nh.advertise<nav_msgs::Path>("path", 1, true);
+    path_marker_pub_ = nh.advertise<visualization_msgs::Marker>("path_marker", 1, true);
+    map_pub_ = nh.advertise<PolyhedralMap>("map", 1, true);
+    stats_pub_ = nh.advertise<ScanStats>("scan_stats", 10);
+
+    save_service_ = private_nh.advertiseService("save_map", &MapperNodelet::saveMap, this);
+    load_service_ = private_nh.advertiseService("load_map", &MapperNodelet::loadMapService, this);
+    reset_service_ = private_nh.advertiseService("reset", &MapperNodelet::reset, this);
+
+    info_sub_ = nh.subscribe("camera_info", 1, &MapperNodelet::cameraInfoCallback, this);
+    // Queue of 2: a live camera's frames are dropped while a keyframe is being unioned (play_tum
+    // waits for each frame's stats instead).
+    cloud_sub_ = nh.subscribe("points", 2, &MapperNodelet::cloudCallback, this);
+    NODELET_INFO("mapper: world frame '%s', planner %s, %d-face scans", params_.world_frame.c_str(),
+                 params_.use_tetra_planner ? "on" : "off", params_.scan.reduction.target_faces);
+    if (!pipeline_->map().empty()) publishMap(std_msgs::Header());
+  }
+
+  void cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    camera_info_ = msg;
+  }
+
+  // Publishes stats for a frame the mapper could not take, with one throttled warning.
+  void reject(const sensor_msgs::PointCloud2& msg, const std::string& why) {
+    ++frames_;
+    ROS_WARN_THROTTLE(5.0, "mapper: frame skipped, map unchanged: %s", why.c_str());
+    ScanStats stats;
+    stats.header = msg.header;
+    stats.frame = frames_;
+    stats.integrated = false;
+    stats.union_status = why;
+    fillMapSize(&stats);
+    stats_pub_.publish(stats);
+  }
+
+  void fillMapSize(ScanStats* stats) const {
+    const MapStats size = pipeline_->map().size();
+    stats->map_blocks = size.blocks;
+    stats->map_faces = size.faces;
+    stats->map_vertices = size.vertices;
+    stats->map_bytes = size.bytes;
+  }
+
+  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    StageClock clock;
+    Eigen::Isometry3d T_world_camera;
+    DepthImage depth;
+    PinholeIntrinsics intrinsics;
+    try {
+      if (!camera_info_) throw std::invalid_argument("no camera info received yet");
+      const OrganizedCloud cloud = organizedCloudFromMsg(*msg);
+      intrinsics = intrinsicsFromMsg(*camera_info_, cloud.width, cloud.height);
+      const std::string frame = stripLeadingSlash(msg->header.frame_id);
+      if (frame.empty()) throw std::invalid_argument("the cloud has no frame id");
+      // A bounded wait: the transform of a bag's or a driver's frame may arrive just after it.
+      std::string why;
+      if (!tf_buffer_->canTransform(params_.world_frame, frame, msg->header.stamp,
+                                    ros::Duration(params_.tf_timeout_s), &why)) {
+        throw std::runtime_error("no transform " + params_.world_frame + " <- " + frame +
+                                 " at the cloud's stamp: " + why);
+      }
+      const auto transform =
+          tf_buffer_->lookupTransform(params_.world_frame, frame, msg->header.stamp);
+      T_world_camera = isometryFromMsg(transform.transform);
+      depth = depthImageFromCloud(cloud, intrinsics);
+    } catch (const std::exception& error) {
+      reject(*msg, error.what());
+      return;
+    }
+    const FrameReport report = pipeline_->process(depth, intrinsics, T_world_camera);
+    ++frames_;
+    if (!report.ok) ROS_WARN_THROTTLE(5.0, "mapper: frame rejected: %s", report.status.c_str());
+
+    std_msgs::Header header;
+    header.stamp = msg->header.stamp;
+    header.frame_id = params_.world_frame;
+    if (report.integration.keyframe) {
+      publishMap(header);
+      planner_.reset();  // the map changed
+    }
+    double plan_ms = 0.0;
+    if (params_.use_tetra_planner && report.ok && !pipeline_->map().empty()) {
+      StageClock plan_clock;
+      plan(T_world_camera.translation(), header);
+      plan_ms = plan_clock.lapMs();
+    }
+
+    ScanStats stats;
+    stats.header = msg->header;
+    stats.frame = frames_;
+    stats.integrated = report.ok;
+    stats.keyframe = report.integration.keyframe;
+    stats.union_status = report.status;
+    stats.scan_ms = report.scan_times.total();
+    stats.union_ms = report.integration.clip_ms + report.integration.union_ms;
+    stats.simplify_ms = report.integration.simplify_ms;
+    stats.validate_ms = report.integration.validate_ms;
+    stats.plan_ms = plan_ms;
+    stats.scan_faces = report.scan_faces;
+    fillMapSize(&stats);
+    stats.total_ms = clock.lapMs();
+    stats_pub_.publish(stats);
+  }
+
+  void plan(const Eigen::Vector3d& start, const std_msgs::Header& header) {
+    try {
+      if (!planner_) planner_ = std::make_unique<PathPlanner>(pipeline_->map(), params_.planner);
+      PlanRequest request;
+      request.start = start;
+      const PlanResult result = planner_->plan(request);
+      if (result.goal_type == "none") {
+        ROS_INFO_THROTTLE(10.0, "mapper: no path: %s", result.message.c_str());
+      }
+      path_pub_.publish(pathToMsg(result.path, header));
+      path_marker_pub_.publish(pathMarker(result.path, header));
+    } catch (const std::exception& error) {
+      planner_.reset();
+      ROS_WARN_THROTTLE(5.0, "mapper: planning failed: %s", error.what());
+    }
+  }
+
+  void publishMap(std_msgs::Header header) {
+    header.frame_id = params_.world_frame;
+    const Polyhedron surface = pipeline_->map().surface();
+    map_pub_.publish(mapToMsg(pipeline_->map(), header));
+    map_markers_pub_.publish(mapMarkers(surface, header));
+    frontiers_pub_.publish(frontierMarkers(surface, params_.planner.min_frontier_area, header));
+  }
+
+  bool saveMap(SaveMap::Request& request, SaveMap::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      polyhedral_exploration::saveMap(request.path, pipeline_->map());
+      response.success = true;
+      response.message = "wrote " + request.path;
+    } catch (const std::exception& error) {
+      response.success = false;
+      response.message = error.what();
+    }
+    return true;
+  }
+
+  bool loadMapService(LoadMap::Request& request, LoadMap::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      pipeline_->map() = loadMap(request.path, params_.map);
+      planner_.reset();
+      publishMap(std_msgs::Header());
+      response.success = true;
+      response.message = "loaded " + request.path;
+    } catch (const std::exception& error) {
+      response.success = false;
+      response.message = error.what();
+    }
+    return true;
+  }
+
+  bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    pipeline_->map() = WorldMap(params_.map);
+    planner_.reset();
+    publishMap(std_msgs::Header());
+    response.success = true;
+    response.message = "map cleared";
+    return true;
+  }
+
+  MapperParameters params_;
+  std::unique_ptr<MappingPipeline> pipeline_;
+  std::unique_ptr<PathPlanner> planner_;
+  std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
+  std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
+  ros::Subscriber cloud_sub_, info_sub_;
+  ros::Publisher map_markers_pub_, frontiers_pub_, path_pub_, path_marker_pub_, map_pub_,
+      stats_pub_;
+  ros::ServiceServer save_service_, load_service_, reset_service_;
+  sensor_msgs::CameraInfoConstPtr camera_info_;
+  uint32_t frames_ = 0;
+  std::mutex mutex_;  // callbacks run on the manager's thread pool
+};
+
+}  // namespace polyhedral_exploration
+
+PLUGINLIB_EXPORT_CLASS(polyhedral_exploration::MapperNodelet, nodelet::Nodelet)

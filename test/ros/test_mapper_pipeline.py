@@ -1,0 +1,176 @@
+#!/usr/bin/env python3
+"""rostest: the shipped TUM frames, as a bag made by tum_to_bag, played lockstep through
+depth_image_proc/point_cloud_xyz and the mapper nodelet (test/ros/mapper_pipeline.test); then bad
+input straight to the mapper, which must skip it with a reason and leave the map as it was."""
+import math
+import os
+import shutil
+import struct
+import sys
+import tempfile
+import threading
+import time
+import unittest
+
+import rospy
+import rostest
+import tf2_ros
+from geometry_msgs.msg import TransformStamped
+from nav_msgs.msg import Path
+from sensor_msgs.msg import PointCloud2, PointField
+from visualization_msgs.msg import MarkerArray
+
+from polyhedral_exploration.lockstep_player import LockstepPlayer
+from polyhedral_exploration.msg import PolyhedralMap, ScanStats
+from polyhedral_exploration.tum_bag import OPTICAL_FRAME, write_tum_bag
+
+
+class Latest(object):
+    """The last message of a topic."""
+
+    def __init__(self, topic, kind):
+        self.msg = None
+        self.count = 0
+        self._sub = rospy.Subscriber(topic, kind, self._store, queue_size=5)
+
+    def _store(self, msg):
+        self.msg = msg
+        self.count += 1
+
+
+def closed_and_oriented(map_msg):
+    """Every directed edge once, and its reverse once: closed, manifold edges, oriented."""
+    directed = set()
+    t = map_msg.triangles
+    for f in range(len(t) // 3):
+        for a, b in ((t[3 * f], t[3 * f + 1]), (t[3 * f + 1], t[3 * f + 2]),
+                     (t[3 * f + 2], t[3 * f])):
+            if (a, b) in directed:
+                return False
+            directed.add((a, b))
+    return all((b, a) in directed for a, b in directed)
+
+
+def cloud(width, height, points, frame_id, stamp, x_datatype=PointField.FLOAT32):
+    msg = PointCloud2()
+    msg.header.stamp = stamp
+    msg.header.frame_id = frame_id
+    msg.width, msg.height = width, height
+    size = 8 if x_datatype == PointField.FLOAT64 else 4
+    msg.fields = [PointField("x", 0, x_datatype, 1), PointField("y", size, PointField.FLOAT32, 1),
+                  PointField("z", size + 4, PointField.FLOAT32, 1)]
+    msg.point_step = size + 8
+    msg.row_step = msg.point_step * width
+    fmt = ("<dff" if size == 8 else "<fff")
+    msg.data = b"".join(struct.pack(fmt, *p) for p in points)
+    msg.is_dense = False
+    return msg
+
+
+class MapperPipelineTest(unittest.TestCase):
+    @classmethod
+    def setUpClass(cls):
+        rospy.init_node("test_mapper_pipeline")
+        cls.workdir = tempfile.mkdtemp(prefix="pe_rostest_")
+        cls.bag = os.path.join(cls.workdir, "fr1_xyz.bag")
+        cls.written, _ = write_tum_bag(rospy.get_param("~tum_folder"), cls.bag)
+        cls.map = Latest("/map", PolyhedralMap)
+        cls.frontiers = Latest("/frontiers", MarkerArray)
+        cls.path = Latest("/path", Path)
+        cls.stats = Latest("/scan_stats", ScanStats)
+
+    @classmethod
+    def tearDownClass(cls):
+        shutil.rmtree(cls.workdir, ignore_errors=True)
+
+    def test_a_every_shipped_frame_is_integrated(self):
+        player = LockstepPlayer(self.bag, frame_timeout_s=120.0)
+        player.wait_for_pipeline()
+        stats = player.play()
+        self.assertEqual(self.written, 200)
+        self.assertEqual(len(stats), 200, "a ScanStats for every frame played")
+        failures = [(s.header.stamp.to_sec(), s.union_status) for s in stats if not s.integrated]
+        self.assertEqual(failures, [])
+        keyframes = sum(1 for s in stats if s.keyframe)
+        self.assertGreaterEqual(keyframes, 12)
+        for s in stats:
+            self.assertEqual(s.header.frame_id, OPTICAL_FRAME,
+                             "the TUM frame id, leading '/' and all, reached the mapper")
+        time.sleep(1.0)
+        self.assertIsNotNone(self.map.msg, "the map was published")
+        self.assertTrue(closed_and_oriented(self.map.msg), "the map message is a closed mesh")
+        self.assertEqual(len(self.map.msg.face_types), len(self.map.msg.triangles) // 3)
+        self.assertGreater(self.map.msg.volume_m3, 1.0)
+        self.assertIn(PolyhedralMap.OBSTACLE, self.map.msg.face_types)
+        self.assertIn(PolyhedralMap.FRONTIER_FAR, self.map.msg.face_types)
+        self.assertEqual(self.map.msg.header.frame_id, "world")
+        self.assertIsNotNone(self.frontiers.msg)
+        self.assertGreater(len(self.frontiers.msg.markers[0].points), 10)
+        self.assertIsNotNone(self.path.msg, "a path was published")
+        self.assertGreaterEqual(len(self.path.msg.poses), 2, "a path to a frontier")
+        self.__class__.faces_after_playback = stats[-1].map_faces
+
+    def bad_frame(self, msg, expected_reason):
+        """Publishes msg on the mapper's input; returns its ScanStats."""
+        done = threading.Event()
+        result = []
+
+        def on_stats(stats):
+            if stats.header.stamp == msg.header.stamp:
+                result.append(stats)
+                done.set()
+
+        sub = rospy.Subscriber("/scan_stats", ScanStats, on_stats, queue_size=10)
+        pub = rospy.Publisher("/camera/depth/points", PointCloud2, queue_size=1, latch=True)
+        deadline = time.time() + 10.0
+        while pub.get_num_connections() == 0 and time.time() < deadline:
+            time.sleep(0.05)
+        time.sleep(0.3)
+        pub.publish(msg)
+        self.assertTrue(done.wait(15.0), "the mapper reports the bad frame")
+        sub.unregister()
+        pub.unregister()
+        stats = result[0]
+        self.assertFalse(stats.integrated)
+        self.assertIn(expected_reason, stats.union_status)
+        return stats
+
+    def test_b_bad_input_is_skipped_and_leaves_the_map(self):
+        faces = getattr(self, "faces_after_playback", None)
+        base = 1500000000.0
+        nan = float("nan")
+        cases = [
+            (cloud(640 * 480, 1, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
+                   rospy.Time.from_sec(base + 1)), "not organized"),
+            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
+                   rospy.Time.from_sec(base + 2), PointField.FLOAT64), "not one float32"),
+            (cloud(320, 240, [(0.0, 0.0, 1.0)] * (320 * 240), OPTICAL_FRAME,
+                   rospy.Time.from_sec(base + 3)), "camera info"),
+            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), "nowhere_frame",
+                   rospy.Time.from_sec(base + 4)), "no transform"),
+            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
+                   rospy.Time.from_sec(base + 5)), "no transform"),  # no TF at that stamp
+            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), "nan_frame",
+                   rospy.Time.from_sec(base + 6)), "no transform"),  # TF refuses a NaN pose
+            (cloud(640, 480, [(nan, nan, nan)] * (640 * 480), "static_frame",
+                   rospy.Time.from_sec(base + 7)), "no valid depth pixel"),
+        ]
+        broadcaster = tf2_ros.StaticTransformBroadcaster()
+        transforms = []
+        for child, x in (("static_frame", 0.0), ("nan_frame", nan)):
+            t = TransformStamped()
+            t.header.frame_id = "world"
+            t.child_frame_id = child
+            t.transform.translation.x = x
+            t.transform.rotation.w = 1.0
+            transforms.append(t)
+        broadcaster.sendTransform(transforms)
+        time.sleep(1.0)
+        for msg, reason in cases:
+            stats = self.bad_frame(msg, reason)
+            if faces is not None:
+                self.assertEqual(stats.map_faces, faces, "the map is unchanged")
+
+
+if __name__ == "__main__":
+    rostest.rosrun("polyhedral_exploration", "mapper_pipeline", MapperPipelineTest, sys.argv)
