@@ -9,7 +9,7 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  geometry_msgs message_generation nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
+  dynamic_reconfigure geometry_msgs message_generation nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
   tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
@@ -19,12 +19,13 @@ catkin_python_setup()
 add_message_files(FILES PolyhedralMap.msg ScanStats.msg)
 add_service_files(FILES LoadMap.srv SaveMap.srv)
 generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+generate_dynamic_reconfigure_options(cfg/Mapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS
-    geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
+    dynamic_reconfigure geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
     tf2_ros visualization_msgs
   DEPENDS CGAL EIGEN3 PNG
 )
@@ -81,7 +82,8 @@ add_library(${PROJECT_NAME}_nodelets
   src/ros/mapper_nodelet.cpp src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp)
 target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_tools ${catkin_LIBRARIES})
-add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp)
+add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp
+  ${PROJECT_NAME}_gencfg)
 
 # ---- benchmarks (not tests) ----------------------------------------------------------------------
 add_executable(reduction_bench bench/reduction_bench.cpp)

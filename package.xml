@@ -18,6 +18,7 @@
   <depend>eigen</depend>
   <depend>cgal</depend>
   <depend>libpng-dev</depend>
+  <depend>dynamic_reconfigure</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>
   <depend>nodelet</depend>

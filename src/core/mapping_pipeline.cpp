@@ -10,6 +10,11 @@ MappingPipeline::MappingPipeline(const ScanToPolyhedronConfig& scan_config, Worl
   scan_config_.validate();
 }
 
+void MappingPipeline::setScanConfig(const ScanToPolyhedronConfig& config) {
+  config.validate();
+  scan_config_ = config;
+}
+
 FrameReport MappingPipeline::process(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
                                      const Eigen::Isometry3d& T_world_camera,
                                      Polyhedron* scan_world) {

@@ -432,6 +432,14 @@ void WorldMapConfig::validate() const {
 
 WorldMap::WorldMap(const WorldMapConfig& config) : config_(config) { config_.validate(); }
 
+void WorldMap::setConfig(const WorldMapConfig& config) {
+  config.validate();
+  if (config.block_size != config_.block_size && !blocks_.empty()) {
+    throw std::invalid_argument("block_size cannot change while the map has blocks");
+  }
+  config_ = config;
+}
+
 namespace {
 
 using ScanPrimitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;

@@ -3,6 +3,8 @@
 // parameters and publishing; the work is MappingPipeline's and PathPlanner's (core, no ROS).
 #include <memory>
 #include <mutex>
+
+#include <dynamic_reconfigure/server.h>
 #include <string>
 
 #include <nodelet/nodelet.h>
@@ -16,6 +18,7 @@
 #include <pluginlib/class_list_macros.hpp>
 
 #include "polyhedral_exploration/LoadMap.h"
+#include "polyhedral_exploration/MapperConfig.h"
 #include "polyhedral_exploration/PolyhedralMap.h"
 #include "polyhedral_exploration/SaveMap.h"
 #include "polyhedral_exploration/ScanStats.h"
@@ -56,6 +59,10 @@ class MapperNodelet : public nodelet::Nodelet {
     load_service_ = private_nh.advertiseService("load_map", &MapperNodelet::loadMapService, this);
     reset_service_ = private_nh.advertiseService("reset", &MapperNodelet::reset, this);
 
+    reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<MapperConfig>>(private_nh);
+    reconfigure_server_->setCallback(
+        [this](MapperConfig& config, uint32_t) { reconfigure(config); });
+
     info_sub_ = nh.subscribe("camera_info", 1, &MapperNodelet::cameraInfoCallback, this);
     // Queue of 2: a live camera's frames are dropped while a keyframe is being unioned (play_tum
     // waits for each frame's stats instead).
@@ -63,6 +70,32 @@ class MapperNodelet : public nodelet::Nodelet {
     NODELET_INFO("mapper: world frame '%s', planner %s, %d-face scans", params_.world_frame.c_str(),
                  params_.use_tetra_planner ? "on" : "off", params_.scan.reduction.target_faces);
     if (!pipeline_->map().empty()) publishMap(std_msgs::Header());
+  }
+
+  // dynamic_reconfigure: the parameters worth changing live (cfg/Mapper.cfg). An invalid set is
+  // refused as a whole with a warning, and the running values are kept.
+  void reconfigure(MapperConfig& config) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    MapperParameters next = params_;
+    next.scan.reduction.target_faces = config.target_faces;
+    next.map.keyframe_distance = config.keyframe_distance;
+    next.map.keyframe_angle = config.keyframe_angle;
+    next.map.change_tolerance = config.change_tolerance;
+    next.use_tetra_planner = config.use_tetra_planner;
+    next.planner.robot_radius = config.robot_radius;
+    next.planner.min_frontier_area = config.min_frontier_area;
+    next.planner.min_goal_distance = config.min_goal_distance;
+    try {
+      next.planner.validate();
+      pipeline_->setScanConfig(next.scan);
+      pipeline_->map().setConfig(next.map);
+    } catch (const std::exception& error) {
+      pipeline_->setScanConfig(params_.scan);
+      ROS_WARN("mapper: reconfiguration refused, running values kept: %s", error.what());
+      return;
+    }
+    params_ = next;
+    planner_.reset();  // rebuilt with the new settings for the next frame
   }
 
   void cameraInfoCallback(const sensor_msgs::CameraInfoConstPtr& msg) {
@@ -225,6 +258,7 @@ class MapperNodelet : public nodelet::Nodelet {
   ros::Publisher map_markers_pub_, frontiers_pub_, path_pub_, path_marker_pub_, map_pub_,
       stats_pub_;
   ros::ServiceServer save_service_, load_service_, reset_service_;
+  std::unique_ptr<dynamic_reconfigure::Server<MapperConfig>> reconfigure_server_;
   sensor_msgs::CameraInfoConstPtr camera_info_;
   uint32_t frames_ = 0;
   std::mutex mutex_;  // callbacks run on the manager's thread pool

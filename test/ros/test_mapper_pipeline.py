@@ -12,6 +12,7 @@ import threading
 import time
 import unittest
 
+import dynamic_reconfigure.client
 import rospy
 import rostest
 import tf2_ros
@@ -170,6 +171,21 @@ class MapperPipelineTest(unittest.TestCase):
             stats = self.bad_frame(msg, reason)
             if faces is not None:
                 self.assertEqual(stats.map_faces, faces, "the map is unchanged")
+
+    def test_c_live_parameters_take_effect(self):
+        """dynamic_reconfigure: a new robot radius is taken; keyframe_distance 5 m makes every
+        view a known one (the map no longer unions anything)."""
+        client = dynamic_reconfigure.client.Client("/mapper", timeout=30)
+        result = client.update_configuration({"robot_radius": 0.3, "keyframe_distance": 5.0,
+                                              "keyframe_angle": 180.0})
+        self.assertAlmostEqual(result["robot_radius"], 0.3)
+        player = LockstepPlayer(self.bag, frame_timeout_s=60.0, max_frames=3)
+        player.wait_for_pipeline()
+        stats = player.play()
+        self.assertEqual(len(stats), 3)
+        for s in stats:
+            self.assertTrue(s.integrated)
+            self.assertIn("no new view", s.union_status)
 
 
 if __name__ == "__main__":

@@ -40,6 +40,8 @@ class MappingPipeline {
   WorldMap& map() { return map_; }
   const WorldMap& map() const { return map_; }
   const ScanToPolyhedronConfig& scanConfig() const { return scan_config_; }
+  // For the frames to come; throws std::invalid_argument (naming the field) for a bad one.
+  void setScanConfig(const ScanToPolyhedronConfig& config);
 
  private:
   ScanToPolyhedronConfig scan_config_;

@@ -137,6 +137,9 @@ class WorldMap {
   Polyhedron surface() const;
   const std::map<BlockKey, SurfaceMesh>& blocks() const { return blocks_; }
   const WorldMapConfig& config() const { return config_; }
+  // Changes the configuration of the scans to come. Throws std::invalid_argument for an invalid
+  // one, or one with another block size while the map has blocks.
+  void setConfig(const WorldMapConfig& config);
   bool empty() const { return blocks_.empty(); }
 
   // The sensor poses of the scans unioned so far (the keyframe rule compares against them).
