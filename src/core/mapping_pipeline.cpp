@@ -18,6 +18,16 @@ void MappingPipeline::setScanConfig(const ScanToPolyhedronConfig& config) {
 FrameReport MappingPipeline::process(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
                                      const Eigen::Isometry3d& T_world_camera,
                                      Polyhedron* scan_world) {
+  StageClock clock;
+  FrameReport report = processTimed(depth, intrinsics, T_world_camera, scan_world);
+  report.wall_ms = clock.lapMs();
+  return report;
+}
+
+FrameReport MappingPipeline::processTimed(const DepthImage& depth,
+                                          const PinholeIntrinsics& intrinsics,
+                                          const Eigen::Isometry3d& T_world_camera,
+                                          Polyhedron* scan_world) {
   FrameReport report;
   if (!T_world_camera.matrix().allFinite()) {
     report.status = "the camera pose is not finite";

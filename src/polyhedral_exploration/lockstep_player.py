@@ -126,6 +126,7 @@ def summary(stats):
         "failed": sum(1 for s in stats if not s.integrated),
         "keyframes": len(keyframes),
         "median_total_ms_per_keyframe": median([s.total_ms for s in keyframes]),
+        "median_frame_ms_per_keyframe": median([s.frame_ms for s in keyframes]),
         "median_scan_ms_per_keyframe": median([s.scan_ms for s in keyframes]),
         "median_union_ms_per_keyframe": median([s.union_ms for s in keyframes]),
         "median_simplify_ms_per_keyframe": median([s.simplify_ms for s in keyframes]),
@@ -140,6 +141,6 @@ def stats_to_dict(s):
     return {"stamp": s.header.stamp.to_sec(), "frame": s.frame, "integrated": s.integrated,
             "keyframe": s.keyframe, "union_status": s.union_status, "scan_ms": s.scan_ms,
             "union_ms": s.union_ms, "simplify_ms": s.simplify_ms, "validate_ms": s.validate_ms,
-            "plan_ms": s.plan_ms, "total_ms": s.total_ms, "scan_faces": s.scan_faces,
+            "frame_ms": s.frame_ms, "plan_ms": s.plan_ms, "total_ms": s.total_ms, "scan_faces": s.scan_faces,
             "map_blocks": s.map_blocks, "map_faces": s.map_faces,
             "map_vertices": s.map_vertices, "map_bytes": s.map_bytes}

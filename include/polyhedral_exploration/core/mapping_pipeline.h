@@ -10,6 +10,7 @@
 #include "polyhedral_exploration/core/depth_image.h"
 #include "polyhedral_exploration/core/pinhole_intrinsics.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
+#include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/core/world_map.h"
 
 namespace polyhedral_exploration {
@@ -22,7 +23,9 @@ struct FrameReport {
   ScanStageTimes scan_times;
   int scan_faces = 0;
   IntegrationReport integration;
-  double totalMs() const { return scan_times.total() + integration.total_ms(); }
+  // Wall-clock milliseconds of the whole frame in process(): the stages above and what lies
+  // between them (conversions, the keyframe rule, block indices, storing the changed blocks).
+  double wall_ms = 0.0;
 };
 
 class MappingPipeline {
@@ -44,6 +47,9 @@ class MappingPipeline {
   void setScanConfig(const ScanToPolyhedronConfig& config);
 
  private:
+  FrameReport processTimed(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
+                           const Eigen::Isometry3d& T_world_camera, Polyhedron* scan_world);
+
   ScanToPolyhedronConfig scan_config_;
   WorldMap map_;
 };
