@@ -10,6 +10,7 @@ float64 scan_ms               # depth frame -> world-frame polyhedron (0 for a k
 float64 union_ms              # clipping to blocks and unions, milliseconds
 float64 simplify_ms           # re-simplification of the changed blocks, milliseconds
 float64 validate_ms           # validity checks, milliseconds
+float64 other_ms              # the rest of the union: face types, copies, storing blocks, ms
 float64 frame_ms              # the pipeline's wall time for the frame (build_map's frame_ms)
 float64 plan_ms               # planner build and search (0 when planning is off), milliseconds
 float64 total_ms              # wall-clock time in the mapper's callback, milliseconds

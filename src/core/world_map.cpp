@@ -517,7 +517,7 @@ const WorldMap::BlockIndex& WorldMap::indexOf(const BlockKey& key) const {
 IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
                                       const Eigen::Isometry3d& T_world_sensor) {
   IntegrationReport report;
-  StageClock clock;
+  StageClock clock, wall;
   const Eigen::Vector3d sensor_world = T_world_sensor.translation();
   if (!T_world_sensor.matrix().allFinite()) {
     report.status = "the sensor pose is not finite";
@@ -668,6 +668,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   report.keyframe = true;
   report.ok = true;
   report.status = "ok";
+  report.other_ms = std::max(0.0, wall.lapMs() - report.total_ms());
   return report;
 }
 

@@ -179,6 +179,7 @@ class MapperNodelet : public nodelet::Nodelet {
     stats.union_ms = report.integration.clip_ms + report.integration.union_ms;
     stats.simplify_ms = report.integration.simplify_ms;
     stats.validate_ms = report.integration.validate_ms;
+    stats.other_ms = report.integration.other_ms;
     stats.frame_ms = report.wall_ms;
     stats.plan_ms = plan_ms;
     stats.scan_faces = report.scan_faces;

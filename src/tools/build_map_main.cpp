@@ -189,6 +189,7 @@ int run(const Arguments& args) {
           .field("union_ms", report.clip_ms + report.union_ms)
           .field("simplify_ms", report.simplify_ms)
           .field("validate_ms", report.validate_ms)
+          .field("other_ms", report.other_ms)
           .field("frame_ms", frame_report.wall_ms)
           .field("blocks_touched", report.blocks_touched)
           .field("blocks_changed", report.blocks_changed)

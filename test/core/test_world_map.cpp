@@ -12,6 +12,7 @@
 #include "../common/box_polyhedron.h"
 #include "../common/synthetic_depth.h"
 #include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/mapping_pipeline.h"
 #include "polyhedral_exploration/core/mesh_validation.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
@@ -285,9 +286,9 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
   }
 }
 
-// All 200 shipped real frames, as build_map takes them: the keyframe rule picks the new views
-// (scans are computed only for those), every one of them integrates without a failed union, and
-// every block is valid at the end.
+// All 200 shipped real frames through the pipeline build_map and the mapper nodelet run: the
+// keyframe rule picks the new views (scans are computed only for those), every one of them
+// integrates without a failed union, and every block is valid at the end.
 TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   const TumSequence sequence = readTumSequence(PE_TUM_DIR);
   ASSERT_EQ(sequence.frames.size(), 200u);
@@ -295,25 +296,25 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   config.reduction.target_faces = 1294;
   config.reduction.limit = std::numeric_limits<double>::infinity();  // stop at the face target only
   config.preparation.frontier_distance = 4.0;                        // as build_map
-  WorldMap map;
+  MappingPipeline pipeline(config, WorldMap());
   int keyframes = 0, repairs = 0;
   for (size_t i = 0; i < sequence.frames.size(); ++i) {
     const TumFrame& frame = sequence.frames[i];
-    if (!map.isNewView(frame.T_world_camera)) continue;
-    const DepthImage depth = readTumDepthPng(frame.depth_path);
-    const Polyhedron scan =
-        scanToPolyhedron(depth, PinholeIntrinsics(), frame.T_world_camera, config).polyhedron;
-    const IntegrationReport report = map.integrate(scan, frame.T_world_camera);
+    if (!pipeline.map().isNewView(frame.T_world_camera)) continue;
+    const FrameReport report = pipeline.process(readTumDepthPng(frame.depth_path),
+                                                PinholeIntrinsics(), frame.T_world_camera);
     EXPECT_TRUE(report.ok) << "frame " << i << ": " << report.status;
-    EXPECT_TRUE(report.keyframe || !report.ok) << "frame " << i << ": a new view is unioned";
-    EXPECT_FALSE(map.isNewView(frame.T_world_camera)) << "frame " << i << ": now a known view";
-    keyframes += report.keyframe ? 1 : 0;
-    repairs += report.rounding_repairs;
+    EXPECT_TRUE(report.scanned && (report.integration.keyframe || !report.ok))
+        << "frame " << i << ": a new view is scanned and unioned";
+    EXPECT_FALSE(pipeline.map().isNewView(frame.T_world_camera))
+        << "frame " << i << ": now a known view";
+    keyframes += report.integration.keyframe ? 1 : 0;
+    repairs += report.integration.rounding_repairs;
   }
   std::printf("%d keyframes, %d rounded unions repaired\n", keyframes, repairs);
   EXPECT_GE(keyframes, 12);
-  expectValidBlocks(map);
-  EXPECT_GT(map.stats().obstacle_area_m2, 1.0);
+  expectValidBlocks(pipeline.map());
+  EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
 }
 
 }  // namespace

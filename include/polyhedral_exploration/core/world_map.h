@@ -102,7 +102,10 @@ struct IntegrationReport {
   double union_ms = 0.0;            // corefinement unions
   double simplify_ms = 0.0;         // re-simplification
   double validate_ms = 0.0;         // closed, manifold, self-intersection checks
-  double total_ms() const { return clip_ms + union_ms + simplify_ms + validate_ms; }
+  // The rest of the wall time: face-type resolution, mesh copies and conversions, storing the
+  // changed blocks (grows with the blocks touched).
+  double other_ms = 0.0;
+  double total_ms() const { return clip_ms + union_ms + simplify_ms + validate_ms + other_ms; }
 };
 
 struct MapStats {
