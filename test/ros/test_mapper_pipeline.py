@@ -111,8 +111,8 @@ class MapperPipelineTest(unittest.TestCase):
         self.assertGreaterEqual(len(self.path.msg.poses), 2, "a path to a frontier")
         self.__class__.faces_after_playback = stats[-1].map_faces
 
-    def bad_frame(self, msg, expected_reason):
-        """Publishes msg on the mapper's input; returns its ScanStats."""
+    def bad_frame(self, msg, expected_reason, ns=""):
+        """Publishes msg on the input of the mapper in namespace `ns`; returns its ScanStats."""
         done = threading.Event()
         result = []
 
@@ -121,8 +121,9 @@ class MapperPipelineTest(unittest.TestCase):
                 result.append(stats)
                 done.set()
 
-        sub = rospy.Subscriber("/scan_stats", ScanStats, on_stats, queue_size=10)
-        pub = rospy.Publisher("/camera/depth/points", PointCloud2, queue_size=1, latch=True)
+        sub = rospy.Subscriber(ns + "/scan_stats", ScanStats, on_stats, queue_size=10)
+        pub = rospy.Publisher(ns + ("/points" if ns else "/camera/depth/points"), PointCloud2,
+                              queue_size=1, latch=True)
         deadline = time.time() + 10.0
         while pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
@@ -171,6 +172,12 @@ class MapperPipelineTest(unittest.TestCase):
             stats = self.bad_frame(msg, reason)
             if faces is not None:
                 self.assertEqual(stats.map_faces, faces, "the map is unchanged")
+
+    def test_b2_no_camera_info_is_reported(self):
+        msg = cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
+                    rospy.Time.from_sec(1500000010.0))
+        stats = self.bad_frame(msg, "no camera info", ns="/no_info")
+        self.assertEqual(stats.map_faces, 0, "that mapper's map stays empty")
 
     def test_c_live_parameters_take_effect(self):
         """dynamic_reconfigure: a new robot radius is taken; keyframe_distance 5 m makes every
