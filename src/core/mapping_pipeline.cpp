@@ -15,19 +15,19 @@ void MappingPipeline::setScanConfig(const ScanToPolyhedronConfig& config) {
   scan_config_ = config;
 }
 
-FrameReport MappingPipeline::process(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
+FrameReport MappingPipeline::process(const DepthSource& depth, const PinholeIntrinsics& intrinsics,
                                      const Eigen::Isometry3d& T_world_camera,
                                      Polyhedron* scan_world) {
   StageClock clock;
-  FrameReport report = processTimed(depth, intrinsics, T_world_camera, scan_world);
+  FrameReport report = processUntimed(depth, intrinsics, T_world_camera, scan_world);
   report.wall_ms = clock.lapMs();
   return report;
 }
 
-FrameReport MappingPipeline::processTimed(const DepthImage& depth,
-                                          const PinholeIntrinsics& intrinsics,
-                                          const Eigen::Isometry3d& T_world_camera,
-                                          Polyhedron* scan_world) {
+FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
+                                            const PinholeIntrinsics& intrinsics,
+                                            const Eigen::Isometry3d& T_world_camera,
+                                            Polyhedron* scan_world) {
   FrameReport report;
   if (!T_world_camera.matrix().allFinite()) {
     report.status = "the camera pose is not finite";
@@ -39,9 +39,10 @@ FrameReport MappingPipeline::processTimed(const DepthImage& depth,
     report.status = "ok: " + known_view;
     return report;
   }
+  const DepthImage& image = depth();
   try {
     const ScanPolyhedronResult scan =
-        scanToPolyhedron(depth, intrinsics, T_world_camera, scan_config_);
+        scanToPolyhedron(image, intrinsics, T_world_camera, scan_config_);
     report.scanned = true;
     report.scan_times = scan.times;
     report.scan_faces = scan.polyhedron.faceCount();

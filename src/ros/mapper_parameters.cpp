@@ -2,9 +2,9 @@
 
 #include "polyhedral_exploration/tools/map_options.h"
 #include "polyhedral_exploration/tools/planner_options.h"
+#include "polyhedral_exploration/tools/scan_options.h"
 
 #include <algorithm>
-#include <limits>
 #include <stdexcept>
 
 namespace polyhedral_exploration {
@@ -35,28 +35,27 @@ void readDouble(const ros::NodeHandle& nh, const std::string& name, double* valu
 
 MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   MapperParameters p;
-  // As build_map: ~1300-face scans, missing data re-projected to 4 m.
-  p.scan.reduction.target_faces = 1294;
-  p.scan.reduction.limit = std::numeric_limits<double>::infinity();
-  p.scan.preparation.frontier_distance = 4.0;
-
-  // Scan (thesis -c -o -f -m and the rest).
-  read(nh, "crop", &p.scan.preparation.crop);
-  read(nh, "connect_origin", &p.scan.connect_origin);
-  readDouble(nh, "frontier_distance", &p.scan.preparation.frontier_distance);
-  read(nh, "method", &p.scan.reduction.method);
-  readDouble(nh, "min_depth", &p.scan.preparation.min_depth);
-  read(nh, "fill_holes", &p.scan.preparation.fill_holes);
-  readDouble(nh, "occlusion_angle", &p.scan.typing.occlusion_angle);
-  read(nh, "occlusion_min_faces", &p.scan.typing.occlusion_min_faces);
-  readDouble(nh, "max_type_change", &p.scan.reduction.max_type_change);
-  readDouble(nh, "value_band", &p.scan.reduction.value_band);
-  // A limit alone stops at the limit; target_faces alone (or both) as the CLI.
-  if (nh.hasParam("limit")) {
-    readDouble(nh, "limit", &p.scan.reduction.limit);
-    if (!nh.hasParam("target_faces")) p.scan.reduction.target_faces = 0;
-  }
-  read(nh, "target_faces", &p.scan.reduction.target_faces);
+  // Scan (thesis -c -o -f -m and the rest); the stop rule and frontier distance default as in
+  // build_map.
+  ScanOptions scan;
+  ScanToPolyhedronConfig& c = scan.config;
+  read(nh, "crop", &c.preparation.crop);
+  read(nh, "connect_origin", &c.connect_origin);
+  read(nh, "method", &c.reduction.method);
+  readDouble(nh, "min_depth", &c.preparation.min_depth);
+  read(nh, "fill_holes", &c.preparation.fill_holes);
+  readDouble(nh, "occlusion_angle", &c.typing.occlusion_angle);
+  read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
+  readDouble(nh, "max_type_change", &c.reduction.max_type_change);
+  readDouble(nh, "value_band", &c.reduction.value_band);
+  scan.frontier_distance_given = nh.hasParam("frontier_distance");
+  readDouble(nh, "frontier_distance", &c.preparation.frontier_distance);
+  scan.limit_given = nh.hasParam("limit");
+  readDouble(nh, "limit", &c.reduction.limit);
+  scan.target_faces_given = nh.hasParam("target_faces");
+  read(nh, "target_faces", &c.reduction.target_faces);
+  scan.finishForMap();
+  p.scan = scan.config;
 
   // Map and planner (thesis -t): the fields the command-line tools have switches for, by the
   // same names.

@@ -28,11 +28,6 @@ namespace pe = polyhedral_exploration;
 namespace {
 
 constexpr const char* kProgram = "build_map";
-constexpr int kDefaultTargetFaces = 1294;  // the thesis's map experiment
-// Metres. The map's scans re-project missing data to 4 m, the Kinect's working range, not the
-// thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
-// sweeps four times the area, most of it space nothing was measured in.
-constexpr double kDefaultFrontierDistance = 4.0;
 
 enum Option { kOutput = 3000, kStats, kLoad, kEvery, kMaxFrames, kSaveScans };
 
@@ -62,8 +57,8 @@ void printHelp() {
          "                            DIR/scan_FRAME.ply, and every rejected one as\n"
          "                            DIR/failed_FRAME.ply (benchmarks, debugging)\n\n"
       << pe::mapOptionsHelp() << "\n"
-      << pe::scanOptionsHelp() << "  (build_map: --target-faces " << kDefaultTargetFaces
-      << " unless --limit or --target-faces is given, -f " << 1000 * kDefaultFrontierDistance
+      << pe::scanOptionsHelp() << "  (build_map: --target-faces " << pe::kMapScanTargetFaces
+      << " unless --limit or --target-faces is given, -f " << 1000 * pe::kMapScanFrontierDistance
       << " unless -f or --frontier-distance is given)\n\nExit status: 0 ok, 1 bad input, 2 usage "
          "error.\n";
 }
@@ -110,9 +105,7 @@ Arguments parseArguments(int argc, char** argv) {
       pe::parseCommandLine(argc, argv, options, pe::kScanShortOptions, printHelp, apply);
   if (first_operand + 1 != argc) throw pe::UsageError("give exactly one TUM folder");
   args.folder = argv[first_operand];
-  args.scan.finish(kDefaultTargetFaces);
-  if (!args.scan.frontier_distance_given)
-    args.scan.config.preparation.frontier_distance = kDefaultFrontierDistance;
+  args.scan.finishForMap();
   return args;
 }
 
@@ -148,28 +141,14 @@ int run(const Arguments& args) {
     pe::JsonWriter line;
     line.beginObject().field("frame", static_cast<int>(i)).field("stamp", frame.stamp);
     try {
-      std::string known_view;
-      if (!map.isNewView(frame.T_world_camera, &known_view)) {
-        // The map would not union this view: no scan is computed for it.
-        const pe::MapStats size = map.size();
-        line.field("scan_ms", 0.0)
-            .field("union_ms", 0.0)
-            .field("simplify_ms", 0.0)
-            .field("map_blocks", size.blocks)
-            .field("map_faces", size.faces)
-            .field("map_vertices", size.vertices)
-            .field("map_bytes", size.bytes)
-            .field("keyframe", false)
-            .field("union_status", "ok: " + known_view)
-            .endObject();
-        if (stats.is_open()) stats << line.str() << "\n";
-        progress.update(static_cast<int>(i + 1), "| known view");
-        continue;
-      }
-      const pe::DepthImage depth = pe::readTumDepthPng(frame.depth_path, args.scan.depth_scale);
+      pe::DepthImage depth;
+      const auto read_depth = [&]() -> const pe::DepthImage& {
+        depth = pe::readTumDepthPng(frame.depth_path, args.scan.depth_scale);
+        return depth;
+      };
       pe::Polyhedron scan;
       const pe::FrameReport frame_report =
-          pipeline.process(depth, args.scan.intrinsics, frame.T_world_camera, &scan);
+          pipeline.process(read_depth, args.scan.intrinsics, frame.T_world_camera, &scan);
       const pe::IntegrationReport& report = frame_report.integration;
       const pe::MapStats size = map.size();
       if (frame_report.scanned && !args.save_scans_dir.empty()) {
@@ -179,9 +158,11 @@ int run(const Arguments& args) {
         pe::writePolyhedronPly(args.save_scans_dir + name, scan,
                                pe::PlyEncoding::kBinaryLittleEndian);
       }
-      scan_ms.push_back(frame_report.scan_times.total());
-      union_ms.push_back(report.clip_ms + report.union_ms);
-      simplify_ms.push_back(report.simplify_ms);
+      if (frame_report.scanned) {  // the medians are over the new views
+        scan_ms.push_back(frame_report.scan_times.total());
+        union_ms.push_back(report.clip_ms + report.union_ms);
+        simplify_ms.push_back(report.simplify_ms);
+      }
       failed += frame_report.ok ? 0 : 1;
       line.field("scan_ms", frame_report.scan_times.total())
           .field("scan_faces", frame_report.scan_faces)
@@ -205,8 +186,12 @@ int run(const Arguments& args) {
           .field("rounding_repairs", report.rounding_repairs)
           .field("union_status", frame_report.status);
       char detail[96];
-      std::snprintf(detail, sizeof(detail), "| map %d faces | union %.0f ms%s", size.faces,
-                    report.clip_ms + report.union_ms, frame_report.ok ? "" : " | FAILED");
+      if (frame_report.scanned) {
+        std::snprintf(detail, sizeof(detail), "| map %d faces | union %.0f ms%s", size.faces,
+                      report.clip_ms + report.union_ms, frame_report.ok ? "" : " | FAILED");
+      } else {
+        std::snprintf(detail, sizeof(detail), "| %s", frame_report.ok ? "known view" : "FAILED");
+      }
       progress.update(static_cast<int>(i + 1), detail);
     } catch (const std::exception& error) {  // an unreadable frame is skipped, counted and reported
       ++unreadable;

@@ -58,11 +58,7 @@ bool applyMapOption(int code, const char* argument, WorldMapConfig* config) {
 }
 
 std::vector<std::pair<std::string, double*>> mapNumberFields(WorldMapConfig* config) {
-  std::vector<std::pair<std::string, double*>> fields;
-  for (const MapSwitch& entry : kMapSwitches) {
-    if (entry.field != nullptr) fields.emplace_back(entry.name, &(config->*entry.field));
-  }
-  return fields;
+  return numberFieldsOf(kMapSwitches, config);
 }
 
 std::string mapOptionsHelp() {

@@ -55,11 +55,7 @@ bool applyPlannerOption(int code, const char* argument, PlannerConfig* config) {
 }
 
 std::vector<std::pair<std::string, double*>> plannerNumberFields(PlannerConfig* config) {
-  std::vector<std::pair<std::string, double*>> fields;
-  for (const PlannerSwitch& entry : kPlannerSwitches) {
-    if (entry.field != nullptr) fields.emplace_back(entry.name, &(config->*entry.field));
-  }
-  return fields;
+  return numberFieldsOf(kPlannerSwitches, config);
 }
 
 std::string plannerOptionsHelp() {

@@ -38,6 +38,11 @@ void ScanOptions::finish(int default_target_faces) {
   }
 }
 
+void ScanOptions::finishForMap() {
+  finish(kMapScanTargetFaces);
+  if (!frontier_distance_given) config.preparation.frontier_distance = kMapScanFrontierDistance;
+}
+
 void appendScanLongOptions(std::vector<option>* options) {
   const option scan[] = {
       {"crop", required_argument, nullptr, 'c'},

@@ -300,12 +300,18 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   int keyframes = 0, repairs = 0;
   for (size_t i = 0; i < sequence.frames.size(); ++i) {
     const TumFrame& frame = sequence.frames[i];
-    if (!pipeline.map().isNewView(frame.T_world_camera)) continue;
-    const FrameReport report = pipeline.process(readTumDepthPng(frame.depth_path),
-                                                PinholeIntrinsics(), frame.T_world_camera);
+    DepthImage depth;
+    const FrameReport report = pipeline.process(
+        [&]() -> const DepthImage& { return depth = readTumDepthPng(frame.depth_path); },
+        PinholeIntrinsics(), frame.T_world_camera);
+    if (!report.scanned) {  // a view the map has (its PNG was not read), or a rejected frame
+      EXPECT_EQ(report.status.rfind("ok: no new view", 0), 0u)
+          << "frame " << i << ": " << report.status;
+      continue;
+    }
     EXPECT_TRUE(report.ok) << "frame " << i << ": " << report.status;
-    EXPECT_TRUE(report.scanned && (report.integration.keyframe || !report.ok))
-        << "frame " << i << ": a new view is scanned and unioned";
+    EXPECT_TRUE(report.integration.keyframe || !report.ok)
+        << "frame " << i << ": a new view is unioned";
     EXPECT_FALSE(pipeline.map().isNewView(frame.T_world_camera))
         << "frame " << i << ": now a known view";
     keyframes += report.integration.keyframe ? 1 : 0;

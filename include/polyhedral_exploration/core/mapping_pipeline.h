@@ -3,6 +3,7 @@
 // nodelet share, so both do exactly the same work per frame.
 #pragma once
 
+#include <functional>
 #include <string>
 
 #include <Eigen/Geometry>
@@ -24,7 +25,7 @@ struct FrameReport {
   int scan_faces = 0;
   IntegrationReport integration;
   // Wall-clock milliseconds of the whole frame in process(): the stages above and what lies
-  // between them (conversions, the keyframe rule, block indices, storing the changed blocks).
+  // between them (the DepthSource, the keyframe rule, conversions, storing the changed blocks).
   double wall_ms = 0.0;
 };
 
@@ -34,11 +35,20 @@ class MappingPipeline {
   // scan configuration.
   MappingPipeline(const ScanToPolyhedronConfig& scan_config, WorldMap map);
 
+  // Where a frame's depth image comes from; called only for a new view (a repeated view costs no
+  // reading or decoding). An exception it throws propagates to the caller of process().
+  using DepthSource = std::function<const DepthImage&()>;
+
   // A depth frame taken from T_world_camera (optical frame). Never throws for bad data: the
   // report says why the frame was rejected, and the map is then exactly as it was. `scan_world`,
   // if given, receives the scan polyhedron of a new view (world frame).
-  FrameReport process(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
+  FrameReport process(const DepthSource& depth, const PinholeIntrinsics& intrinsics,
                       const Eigen::Isometry3d& T_world_camera, Polyhedron* scan_world = nullptr);
+  FrameReport process(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
+                      const Eigen::Isometry3d& T_world_camera, Polyhedron* scan_world = nullptr) {
+    return process([&depth]() -> const DepthImage& { return depth; }, intrinsics, T_world_camera,
+                   scan_world);
+  }
 
   WorldMap& map() { return map_; }
   const WorldMap& map() const { return map_; }
@@ -47,8 +57,8 @@ class MappingPipeline {
   void setScanConfig(const ScanToPolyhedronConfig& config);
 
  private:
-  FrameReport processTimed(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
-                           const Eigen::Isometry3d& T_world_camera, Polyhedron* scan_world);
+  FrameReport processUntimed(const DepthSource& depth, const PinholeIntrinsics& intrinsics,
+                             const Eigen::Isometry3d& T_world_camera, Polyhedron* scan_world);
 
   ScanToPolyhedronConfig scan_config_;
   WorldMap map_;

@@ -24,8 +24,8 @@ struct MapperParameters {
   std::string load_map;               // a saved map to start from ("" = empty map)
 };
 
-// Defaults as build_map's (1294 target faces, 4 m frontier distance). Throws std::invalid_argument
-// naming the parameter for a value of the wrong type or out of range.
+// Defaults as build_map's (ScanOptions::finishForMap: 1294 target faces, 4 m frontier distance).
+// Throws std::invalid_argument naming the parameter for a value of the wrong type or out of range.
 MapperParameters readMapperParameters(const ros::NodeHandle& private_nh);
 
 }  // namespace polyhedral_exploration

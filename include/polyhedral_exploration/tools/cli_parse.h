@@ -10,6 +10,7 @@
 #include <exception>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace polyhedral_exploration {
@@ -45,6 +46,17 @@ inline int parseIntOption(const std::string& option, const char* text) {
 // apply(code, value) handles one option and returns false for a code it does not know. -h and
 // --help call print_help() and exit 0; a missing value or an unknown option throws UsageError
 // naming it. Returns the index in argv of the first operand.
+// The number-valued rows of a switch table (rows with a non-null `double Config::*field`; the
+// others are flags or integers) as (switch name, field of `config`) pairs.
+template <class Row, size_t N, class Config>
+std::vector<std::pair<std::string, double*>> numberFieldsOf(const Row (&table)[N], Config* config) {
+  std::vector<std::pair<std::string, double*>> fields;
+  for (const Row& row : table) {
+    if (row.field != nullptr) fields.emplace_back(row.name, &(config->*row.field));
+  }
+  return fields;
+}
+
 template <class Apply>
 int parseCommandLine(int argc, char** argv, std::vector<option> options,
                      const std::string& short_options, void (*print_help)(), Apply&& apply) {

@@ -24,7 +24,16 @@ struct ScanOptions {
   // Default stop rule: the contribution limit, unless only --target-faces was given; a tool may
   // default to a face target instead (default_target_faces > 0) when neither was given.
   void finish(int default_target_faces = 0);
+  // The defaults of scans that go into a map (build_map, the mapper nodelet), where neither stop
+  // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance.
+  void finishForMap();
 };
+
+constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
+// Metres. The map's scans re-project missing data to 4 m, the Kinect's working range, not the
+// thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
+// sweeps four times the area, most of it space nothing was measured in.
+constexpr double kMapScanFrontierDistance = 4.0;
 
 // getopt short options of the scan switches.
 extern const char kScanShortOptions[];
