@@ -38,6 +38,7 @@ add_library(${PROJECT_NAME}_core
   src/core/contribution.cpp
   src/core/depth_image.cpp
   src/core/depth_refit.cpp
+  src/core/flat_block_coarsening.cpp
   src/core/free_space_geometry.cpp
   src/core/grid_mesh.cpp
   src/core/hole_triangulation.cpp
@@ -117,6 +118,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_indexed_min_heap.cpp
     test/core/test_hole_triangulation.cpp
     test/core/test_grid_mesh.cpp
+    test/core/test_flat_block_coarsening.cpp
     test/core/test_mesh_reduction.cpp
     test/core/test_scan_polyhedron.cpp
     test/core/test_io.cpp

@@ -10,10 +10,13 @@ target_faces: 1294            # reduce each frame's grid mesh to this many faces
 # limit: 0.01                 # metres: stop at this contribution instead (alone: no face target)
 min_depth: 0.05               # metres: nearer depths count as missing
 fill_holes: 64                # fill missing-data components of at most this many pixels
+bound_enclosed_missing: false # true: missing data inside the frame at the depth around it
 occlusion_angle: 89.0         # degrees: faces seen more grazing are frontier-occlusion
 occlusion_min_faces: 40       # ... in connected groups of at least this many faces
 max_type_change: 0.01         # share of faces whose type the reduction may change
+type_change_cost: 0.0         # metres per face moved across a type boundary (removal order)
 value_band: 0.3               # remove vertices within a factor 1 + this of the lowest value
+flat_block_tolerance: 0.005   # metres: flat blocks of up to 16x16 pixels go at once first
 
 # World map
 block_size: 4.0               # metres, edge of the cubic blocks

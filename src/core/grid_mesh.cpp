@@ -245,6 +245,58 @@ void GridMesh::removeVertex(int v, const VertexRing& ring, const std::vector<Hol
   live_faces_ += m - k;
 }
 
+void GridMesh::retile(const std::vector<std::array<int32_t, 3>>& faces,
+                      const std::vector<FaceType>& types) {
+  if (faces.size() != types.size()) throw std::invalid_argument("retile: one type per face");
+  const int n = vertexSlots();
+  const int m = static_cast<int>(faces.size());
+  // Outgoing half-edges grouped by their first vertex (counting sort), to find each edge's twin.
+  std::vector<int32_t> offsets(n + 1, 0);
+  for (const auto& fv : faces) {
+    for (int v : fv) ++offsets[v + 1];
+  }
+  for (int v = 0; v < n; ++v) offsets[v + 1] += offsets[v];
+  struct HalfEdge {
+    int32_t to;
+    int32_t face;
+  };
+  std::vector<HalfEdge> outgoing(offsets[n]);
+  std::vector<int32_t> fill(offsets.begin(), offsets.end() - 1);
+  for (int f = 0; f < m; ++f) {
+    for (int e = 0; e < 3; ++e) outgoing[fill[faces[f][e]]++] = {faces[f][kNext[e]], f};
+  }
+  faces_.assign(m, Face{{-1, -1, -1}, {-1, -1, -1}, FaceType::kObstacle});
+  free_faces_.clear();
+  for (int v = 0; v < n; ++v) vertices_[v].face = -1;
+  for (int f = 0; f < m; ++f) {
+    Face& face = faces_[f];
+    face.vertices = faces[f];
+    face.type = types[f];
+    for (int e = 0; e < 3; ++e) {
+      const int a = faces[f][e], b = faces[f][kNext[e]];
+      vertices_[a].face = f;
+      int twin = -1;
+      for (int i = offsets[b]; i < offsets[b + 1]; ++i) {
+        if (outgoing[i].to == a) {
+          twin = outgoing[i].face;
+          break;
+        }
+      }
+      face.neighbors[kPrevious[e]] = twin;  // the edge a->b is opposite vertex e + 2
+    }
+  }
+  live_vertices_ = 0;
+  for (int v = 0; v < n; ++v) {
+    if (vertices_[v].face >= 0) {
+      vertices_[v].flags &= ~kRemoved;
+      ++live_vertices_;
+    } else {
+      vertices_[v].flags |= kRemoved;
+    }
+  }
+  live_faces_ = m;
+}
+
 std::string GridMesh::checkConsistency() const {
   std::ostringstream defect;
   int64_t twice_area = 0;

@@ -8,8 +8,10 @@
 
 #include <Eigen/Geometry>
 
+#include "polyhedral_exploration/core/flat_block_coarsening.h"
 #include "polyhedral_exploration/core/hole_triangulation.h"
 #include "polyhedral_exploration/core/indexed_min_heap.h"
+#include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/core/vertex_quadric.h"
 
 namespace polyhedral_exploration {
@@ -22,6 +24,12 @@ void ReductionConfig::validate() const {
     throw std::invalid_argument("limit must be >= 0 metres (infinity for none)");
   }
   if (target_faces < 0) throw std::invalid_argument("target_faces must be >= 0");
+  if (!(type_change_cost >= 0.0 && type_change_cost <= 1.0)) {
+    throw std::invalid_argument("type_change_cost must be in [0, 1] metres per face sample");
+  }
+  if (!(flat_block_tolerance >= 0.0 && flat_block_tolerance <= 1.0)) {
+    throw std::invalid_argument("flat_block_tolerance must be in [0, 1] metres");
+  }
   if (!(max_type_change >= 0.0 && max_type_change <= 1.0)) {
     throw std::invalid_argument("max_type_change must be in [0, 1]");
   }
@@ -425,7 +433,13 @@ class Reducer {
       }
       case VertexRole::kTypeBoundary: {
         const int a = ring.vertices[cls.curve_begin], b = ring.vertices[cls.curve_end];
-        const double relevance = curveRelevance(mesh_.point(a), mesh_.point(v), mesh_.point(b));
+        double relevance = curveRelevance(mesh_.point(a), mesh_.point(v), mesh_.point(b));
+        if (config_.type_change_cost > 0.0) {  // samples the removal moves across the boundary
+          const long delta = typeChangeDelta(mesh_.pixel(v), mesh_.pixel(a), mesh_.pixel(b),
+                                             mesh_.faceType(ring.faces[cls.curve_begin]),
+                                             mesh_.faceType(ring.faces[cls.curve_end]), false);
+          relevance = std::max(relevance, config_.type_change_cost * std::max(0L, delta));
+        }
         if (method_ != ContributionMethod::kQuadric) return relevance;
         return std::max<double>(relevance, std::min(collapseError(v, a), collapseError(v, b)));
       }
@@ -704,8 +718,21 @@ class Reducer {
 
 ReductionReport reduceGridMesh(GridMesh* mesh, const ReductionConfig& config) {
   config.validate();
+  const int vertices_before = mesh->vertexCount(), faces_before = mesh->faceCount();
+  StageClock clock;
+  // A block's points and its fan lie within the tolerance of one plane, so a removed point is
+  // at most about twice the tolerance from the new surface: half the limit keeps it.
+  const FlatBlockReport flat =
+      coarsenFlatBlocks(mesh, std::min(config.flat_block_tolerance, 0.5 * config.limit));
+  const double flat_block_ms = clock.lapMs();
   Reducer reducer(mesh, config);
-  return reducer.run();
+  ReductionReport report = reducer.run();
+  report.vertices_before = vertices_before;
+  report.faces_before = faces_before;
+  report.flat_blocks = flat.blocks;
+  report.removed_flat = flat.vertices_removed;
+  report.flat_block_ms = flat_block_ms;
+  return report;
 }
 
 double measureTypeAgreement(const GridMesh& mesh) {

@@ -1,5 +1,6 @@
 #include "polyhedral_exploration/core/scan_grid.h"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <stdexcept>
@@ -91,6 +92,46 @@ std::vector<uint8_t> fillSmallHoles(int width, int height, int max_pixels,
   return filled;
 }
 
+// For every 4-connected component of missing depth that does not touch the grid border: the
+// largest depth of the known pixels 4-adjacent to it, written into `hole_depth` for each of its
+// pixels (NaN elsewhere). `depth` holds the cropped grid, NaN where missing.
+std::vector<float> enclosedMissingDepths(int width, int height, const std::vector<float>& depth) {
+  const int n = width * height;
+  std::vector<float> hole_depth(n, std::numeric_limits<float>::quiet_NaN());
+  std::vector<uint8_t> seen(n, 0);
+  std::vector<int> stack, members;
+  for (int seed = 0; seed < n; ++seed) {
+    if (std::isfinite(depth[seed]) || seen[seed]) continue;
+    members.clear();
+    bool touches_border = false;
+    float deepest_border = 0.0f;
+    stack.assign(1, seed);
+    seen[seed] = 1;
+    while (!stack.empty()) {
+      const int i = stack.back();
+      stack.pop_back();
+      members.push_back(i);
+      const int col = i % width, row = i / width;
+      touches_border =
+          touches_border || col == 0 || row == 0 || col == width - 1 || row == height - 1;
+      const int neighbours[4] = {col > 0 ? i - 1 : -1, col + 1 < width ? i + 1 : -1,
+                                 row > 0 ? i - width : -1, row + 1 < height ? i + width : -1};
+      for (int j : neighbours) {
+        if (j < 0) continue;
+        if (std::isfinite(depth[j])) {
+          deepest_border = std::max(deepest_border, depth[j]);
+        } else if (!seen[j]) {
+          seen[j] = 1;
+          stack.push_back(j);
+        }
+      }
+    }
+    if (touches_border || !(deepest_border > 0.0f)) continue;
+    for (int i : members) hole_depth[i] = deepest_border;
+  }
+  return hole_depth;
+}
+
 }  // namespace
 
 ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
@@ -129,14 +170,22 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
     }
   }
   grid.filled = fillSmallHoles(grid.width, grid.height, config.fill_holes, &cropped);
+  std::vector<float> hole_depth;
+  if (config.bound_enclosed_missing) {
+    hole_depth = enclosedMissingDepths(grid.width, grid.height, cropped);
+  }
+  const float frontier_distance = static_cast<float>(config.frontier_distance);
   for (int row = 0; row < grid.height; ++row) {
     for (int col = 0; col < grid.width; ++col) {
       const size_t i = static_cast<size_t>(row) * grid.width + col;
       const bool known = std::isfinite(cropped[i]);
       grid.missing[i] = known ? 0 : 1;
       grid.filled_count += grid.filled[i];
-      grid.points_camera[i] = intrinsics.pointAtDepth(
-          col + config.crop, row + config.crop, known ? cropped[i] : config.frontier_distance);
+      float z = known ? cropped[i] : frontier_distance;
+      if (!known && !hole_depth.empty() && std::isfinite(hole_depth[i])) {
+        z = std::min(hole_depth[i], frontier_distance);
+      }
+      grid.points_camera[i] = intrinsics.pointAtDepth(col + config.crop, row + config.crop, z);
     }
   }
   if (grid.valid_count == 0) {

@@ -44,10 +44,13 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   read(nh, "method", &c.reduction.method);
   readDouble(nh, "min_depth", &c.preparation.min_depth);
   read(nh, "fill_holes", &c.preparation.fill_holes);
+  read(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
   readDouble(nh, "occlusion_angle", &c.typing.occlusion_angle);
   read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
   readDouble(nh, "max_type_change", &c.reduction.max_type_change);
+  readDouble(nh, "type_change_cost", &c.reduction.type_change_cost);
   readDouble(nh, "value_band", &c.reduction.value_band);
+  readDouble(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
   scan.frontier_distance_given = nh.hasParam("frontier_distance");
   readDouble(nh, "frontier_distance", &c.preparation.frontier_distance);
   scan.limit_given = nh.hasParam("limit");

@@ -18,9 +18,12 @@ enum LongOnly {
   kFrontierDistance,
   kOcclusionAngle,
   kMaxTypeChange,
+  kTypeChangeCost,
   kMinDepth,
   kValueBand,
+  kFlatBlockTolerance,
   kFillHoles,
+  kBoundEnclosedMissing,
   kOcclusionMinFaces,
 };
 
@@ -58,9 +61,12 @@ void appendScanLongOptions(std::vector<option>* options) {
       {"frontier-distance", required_argument, nullptr, kFrontierDistance},
       {"occlusion-angle", required_argument, nullptr, kOcclusionAngle},
       {"max-type-change", required_argument, nullptr, kMaxTypeChange},
+      {"type-change-cost", required_argument, nullptr, kTypeChangeCost},
       {"min-depth", required_argument, nullptr, kMinDepth},
       {"value-band", required_argument, nullptr, kValueBand},
+      {"flat-block-tolerance", required_argument, nullptr, kFlatBlockTolerance},
       {"fill-holes", required_argument, nullptr, kFillHoles},
+      {"bound-enclosed-missing", required_argument, nullptr, kBoundEnclosedMissing},
       {"occlusion-min-faces", required_argument, nullptr, kOcclusionMinFaces},
   };
   options->insert(options->end(), std::begin(scan), std::end(scan));
@@ -121,8 +127,20 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
     case kFillHoles:
       config.preparation.fill_holes = parseIntOption("--fill-holes", argument);
       return true;
+    case kBoundEnclosedMissing: {
+      const int flag = parseIntOption("--bound-enclosed-missing", argument);
+      if (flag != 0 && flag != 1) throw UsageError("--bound-enclosed-missing takes 0 or 1");
+      config.preparation.bound_enclosed_missing = flag == 1;
+      return true;
+    }
     case kValueBand:
       config.reduction.value_band = parseDoubleOption("--value-band", argument);
+      return true;
+    case kTypeChangeCost:
+      config.reduction.type_change_cost = parseDoubleOption("--type-change-cost", argument);
+      return true;
+    case kFlatBlockTolerance:
+      config.reduction.flat_block_tolerance = parseDoubleOption("--flat-block-tolerance", argument);
       return true;
     case kMinDepth:
       config.preparation.min_depth = parseDoubleOption("--min-depth", argument);
@@ -175,15 +193,29 @@ std::string scanOptionsHelp() {
          "                            change (default " +
          num(c.reduction.max_type_change) +
          ")\n"
+         "      --type-change-cost M  metres of value per face a type-boundary removal moves\n"
+         "                            between frontier and obstacle (default " +
+         num(c.reduction.type_change_cost) +
+         ")\n"
          "      --value-band B        remove vertices within a factor 1+B of the lowest value\n"
          "                            together, in sweeps (default " +
          num(c.reduction.value_band) +
          "); 0 = exact lowest-first order (the\n"
          "                            thesis's binary heap; slower)\n"
+         "      --flat-block-tolerance M  first replace blocks of up to 16x16 pixels of one type\n"
+         "                            whose points lie within M metres of a plane by fans, at\n"
+         "                            once (default " +
+         num(c.reduction.flat_block_tolerance) +
+         "; 0 = off)\n"
          "      --fill-holes N        fill missing-data components of at most N pixels (sensor\n"
          "                            dropouts) from their border (default " +
          std::to_string(c.preparation.fill_holes) +
          "; 0 = off)\n"
+         "      --bound-enclosed-missing 0|1  1: missing data not touching the frame border is\n"
+         "                            re-projected to the deepest depth around it, not to the\n"
+         "                            frontier distance (default " +
+         std::to_string(c.preparation.bound_enclosed_missing ? 1 : 0) +
+         ")\n"
          "      --min-depth M         depths below this count as missing (default " +
          num(c.preparation.min_depth) +
          ")\n"

@@ -73,6 +73,34 @@ TEST(GridMesh, SmallHolesAreFilledNotFrontier) {
   EXPECT_NEAR(mesh.point(3 * 8 + 3).z(), 1.0f, 1e-6);
 }
 
+TEST(GridMesh, EnclosedMissingDataCanStopAtTheDepthAroundIt) {
+  // A 10 x 10 px hole inside a wall whose right half is deeper, and a missing band along the top
+  // border: with the option the hole lies at the deepest depth around it, the band stays at the
+  // frontier distance; both stay missing data (frontier-far).
+  const int w = 40, h = 30;
+  pe::DepthImage depth = pe::testing::planeDepth(w, h, 1.0f);
+  for (int v = 0; v < h; ++v) {
+    for (int u = 0; u < w; ++u) {
+      if (u >= 20) depth.depth_m[v * w + u] = 1.5f;
+      if ((u >= 15 && u < 25 && v >= 10 && v < 20) || v < 3) {
+        depth.depth_m[v * w + u] = std::numeric_limits<float>::quiet_NaN();
+      }
+    }
+  }
+  const int hole = 15 * w + 17, band = 1 * w + 5;
+  pe::ScanPreparationConfig prep;
+  prep.fill_holes = 0;
+  for (bool bounded : {false, true}) {
+    prep.bound_enclosed_missing = bounded;
+    const pe::GridMesh mesh = meshOf(depth, prep);
+    EXPECT_TRUE(mesh.isMissing(hole) && mesh.isMissing(band));
+    EXPECT_NEAR(mesh.point(hole).z(), bounded ? 1.5f : prep.frontier_distance, 1e-5);
+    EXPECT_NEAR(mesh.point(band).z(), prep.frontier_distance, 1e-5);
+  }
+  prep.frontier_distance = 1.2;  // never beyond the frontier distance
+  EXPECT_NEAR(meshOf(depth, prep).point(hole).z(), 1.2f, 1e-5);
+}
+
 TEST(GridMesh, ADepthStepMakesAnOcclusionStrip) {
   // Left half at 1 m, right half at 2 m: the cells across the step span a depth discontinuity.
   const int w = 60, h = 50;

@@ -106,14 +106,16 @@ TEST(TumFrames, OtherSettingsStayValid) {
   settings[2].name = "plane";
   settings[2].config.reduction.method = 2;
   settings[2].max_rms_m = 0.006;
-  settings[3].name = "exact heap order, crop 40";
+  settings[3].name = "exact heap order, crop 40, no flat blocks";
   settings[3].config.reduction.value_band = 0.0;
   settings[3].config.preparation.crop = 40;
+  settings[3].config.reduction.flat_block_tolerance = 0.0;  // every vertex one by one
   settings[3].max_rms_m = 0.006;
-  settings[4].name = "20518 faces, frontier distance 3 m";
+  settings[4].name = "20518 faces, frontier distance 3 m, type change cost";
   settings[4].config.reduction.target_faces = 20518;
   settings[4].config.reduction.limit = std::numeric_limits<double>::infinity();
   settings[4].config.preparation.frontier_distance = 3.0;
+  settings[4].config.reduction.type_change_cost = 0.002;
   settings[4].max_rms_m = 0.006;
   for (const auto& setting : settings) {
     for (size_t i = 5; i < files.size(); i += 50) {

@@ -165,6 +165,12 @@ class GridMesh {
   // the current ring of v.
   void removeVertex(int v, const VertexRing& ring, const std::vector<HoleFace>& faces);
 
+  // Replaces every face by `faces` (counter-clockwise in pixel space, tiling the pixel rectangle)
+  // of the given types, and rebuilds the neighbour links; vertices no face uses are removed. The
+  // reference types of the full-resolution faces stay as they are. For bulk surgery such as
+  // coarsenFlatBlocks; checkConsistency verifies the tiling.
+  void retile(const std::vector<std::array<int32_t, 3>>& faces, const std::vector<FaceType>& types);
+
   // Full structural check for tests: adjacency symmetric, faces counter-clockwise, vertex faces
   // incident, and the faces tile the pixel rectangle. Empty when consistent, else the first defect.
   std::string checkConsistency() const;

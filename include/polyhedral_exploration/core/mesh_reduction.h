@@ -6,7 +6,7 @@
 //  - vertices on the grid border: Latecki-Lakaemper relevance of the 3D border curve (Eq. 3.7);
 //  - vertices on a curve between two type regions (say obstacle | frontier-far): the same
 //    relevance along that curve; removing one moves the type boundary to the chord of its two
-//    curve neighbours.
+//    curve neighbours (optionally valued at least by the type change they make: type_change_cost).
 // The lowest-valued vertex is removed and its hole re-triangulated in pixel space, so the mesh
 // stays a planar triangulation of the image rectangle; new faces inherit the type of the region
 // they fill, so type regions keep their pixels except where a type-boundary curve is simplified,
@@ -16,6 +16,11 @@
 // The thesis reduces interior points first and boundary points afterwards with their own values;
 // since both values are in metres we keep them in one queue, so that a single limit or face
 // target governs the whole mesh.
+//
+// First step (flat_block_tolerance > 0): blocks of up to 16 x 16 pixels of one type that are flat
+// within the tolerance are replaced by fans at once (coarsenFlatBlocks); on a Kinect frame that
+// removes ~70% of the vertices in ~10 ms, which the queue below would remove one by one at the
+// lowest values anyway. The queue then goes on from the coarse mesh.
 //
 // Order of removal. With value_band = 0 it is the thesis's: always the lowest-valued vertex, from
 // an indexed binary heap with key updates (thesis 5.5.1). That order jumps around the image, so
@@ -50,14 +55,28 @@ struct ReductionConfig {
   // region while type-boundary curves are simplified (a change between two kinds of frontier is
   // free); once used up, such type-boundary vertices stay.
   double max_type_change = 0.01;
+  // Metres per full-resolution face a type-boundary removal moves between the frontier and the
+  // obstacle region: such a vertex is valued at the larger of its geometric value and this cost,
+  // so the type-change budget goes first to the removals that change fewest faces (and the limit
+  // bounds both). 0 (default): geometric value only. On real frames 0.002 reaches ~15% fewer
+  // faces within the budget at the same geometric error per face, but its scans make a worse world
+  // map (more faces, failed unions over the shipped frames), so it is off by default.
+  double type_change_cost = 0.0;
   // Relative width of the value bands removed together (see above); 0: exact lowest-first order.
   double value_band = 0.3;
+  // Metres. First, blocks of up to 16 x 16 pixels of one type whose points lie within this of one
+  // plane are replaced by fans at once (coarsenFlatBlocks; capped at half the limit); 0: off,
+  // every vertex is removed one at a time.
+  double flat_block_tolerance = 0.005;
 
   void validate() const;
   ContributionMethod contributionMethod() const { return static_cast<ContributionMethod>(method); }
 };
 
 struct ReductionReport {
+  int flat_blocks = 0;         // flat blocks replaced by fans before the vertex removals
+  int removed_flat = 0;        // vertices removed with them
+  double flat_block_ms = 0.0;  // wall time of that step (part of the reduction's time)
   int vertices_before = 0;
   int faces_before = 0;
   int vertices_after = 0;

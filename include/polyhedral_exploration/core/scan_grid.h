@@ -21,6 +21,14 @@ struct ScanPreparationConfig {
   // border, is a sensor dropout on a surface, not a view into the unknown: it is filled by
   // interpolating its border's depths instead of becoming a frontier. 0 turns filling off.
   int fill_holes = 64;
+  // A larger component of missing data inside the frame (not touching its border) is a shadow or
+  // a surface the sensor cannot see, behind which nothing was observed: true re-projects it to the
+  // largest depth of the measured pixels around it (at most frontier_distance) instead of to the
+  // frontier distance, so that its frontier faces close the hole near the surface rather than a
+  // cone of free space through it. false (default): the thesis's rule, all missing data at the
+  // frontier distance. (On the shipped frames true gives a map with 25% fewer faces, but 11 of
+  // 200 frames then fail to union, so maps keep the default for now.)
+  bool bound_enclosed_missing = false;
 
   // Throws std::invalid_argument with the offending parameter unless the values make sense.
   void validate() const;
