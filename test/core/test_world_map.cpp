@@ -17,6 +17,7 @@
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
 #include "polyhedral_exploration/core/world_map.h"
+#include "polyhedral_exploration/tools/scan_options.h"
 
 namespace polyhedral_exploration {
 namespace {
@@ -295,7 +296,8 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   ScanToPolyhedronConfig config;
   config.reduction.target_faces = 1294;
   config.reduction.limit = std::numeric_limits<double>::infinity();  // stop at the face target only
-  config.preparation.frontier_distance = 4.0;                        // as build_map
+  config.preparation.frontier_distance = kMapScanFrontierDistance;   // as build_map
+  config.reduction.flat_block_tolerance = kMapScanFlatBlockTolerance;
   MappingPipeline pipeline(config, WorldMap());
   int keyframes = 0, repairs = 0;
   for (size_t i = 0; i < sequence.frames.size(); ++i) {

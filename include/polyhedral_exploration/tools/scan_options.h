@@ -20,12 +20,14 @@ struct ScanOptions {
   bool limit_given = false;
   bool target_faces_given = false;
   bool frontier_distance_given = false;  // -f or --frontier-distance
+  bool flat_block_tolerance_given = false;
 
   // Default stop rule: the contribution limit, unless only --target-faces was given; a tool may
   // default to a face target instead (default_target_faces > 0) when neither was given.
   void finish(int default_target_faces = 0);
   // The defaults of scans that go into a map (build_map, the mapper nodelet), where neither stop
-  // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance.
+  // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance; and
+  // kMapScanFlatBlockTolerance unless given.
   void finishForMap();
 };
 
@@ -34,6 +36,11 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
+// Metres. The map's scans are reduced without the flat-block step for now: the unions of the
+// shipped frames are sensitive to any change of the scans, and with flat blocks one of the 200
+// (frame 134) fails in build_map (a face rounding flattens, all five retries too), none without.
+// The step saves ~350 ms per keyframe of ~1.7 s.
+constexpr double kMapScanFlatBlockTolerance = 0.0;
 
 // getopt short options of the scan switches.
 extern const char kScanShortOptions[];
