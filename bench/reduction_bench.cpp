@@ -144,10 +144,12 @@ struct OursRun {
   pe::SurfaceDistance error;
 };
 
-OursRun runOurs(const pe::DepthImage& depth, const pe::PinholeIntrinsics& k, int target,
-                int repeat) {
+// flat_blocks = false: the reduction without its flat-block step (every vertex through the queue).
+OursRun runOurs(const pe::DepthImage& depth, const pe::PinholeIntrinsics& k, int target, int repeat,
+                bool flat_blocks = true) {
   pe::ScanToPolyhedronConfig config;
   config.reduction.target_faces = target;
+  if (!flat_blocks) config.reduction.flat_block_tolerance = 0.0;
   config.reduction.limit = std::numeric_limits<double>::infinity();
   OursRun run;
   for (int r = 0; r < repeat; ++r) {
@@ -189,10 +191,10 @@ int targetForSurfaceFaces(const pe::DepthImage& depth, const pe::PinholeIntrinsi
   return high;
 }
 
-void writeOurs(pe::JsonWriter& json, const std::string& count_mode, int target,
-               const OursRun& run) {
+void writeOurs(pe::JsonWriter& json, const std::string& method, const std::string& count_mode,
+               int target, const OursRun& run) {
   json.beginObject()
-      .field("method", "ours")
+      .field("method", method)
       .field("count", count_mode)
       .field("target", target)
       .field("faces", run.grid_faces)
@@ -249,9 +251,11 @@ int measure(int argc, char** argv) {
       .field("grid_faces", grid.faceCount());
   json.key("results").beginArray();
   for (int target : targets) {
-    writeOurs(json, "total", target, runOurs(depth, k, target, repeat));
-    writeOurs(json, "surface", target,
+    writeOurs(json, "ours", "total", target, runOurs(depth, k, target, repeat));
+    writeOurs(json, "ours", "surface", target,
               runOurs(depth, k, targetForSurfaceFaces(depth, k, target), repeat));
+    writeOurs(json, "ours_without_flat_blocks", "total", target,
+              runOurs(depth, k, target, repeat, false));
     for (const char* policy : {"cgal_garland_heckbert", "cgal_lindstrom_turk"}) {
       double best_ms = std::numeric_limits<double>::infinity();
       pe::Polyhedron result;

@@ -81,7 +81,7 @@ def table(results, targets):
                                                                      "cgal_garland_heckbert", "cgal_lindstrom_turk")]
             best = min(peers) if peers else float("nan")
             for r in entries:
-                name = r["method"] + ("" if r["method"] != "ours" else " (%s faces)" % r["count"])
+                name = r["method"] + (" (%s faces)" % r["count"] if r["method"].startswith("ours") else "")
                 faces = "%d" % r["faces"] + (" (%d)" % r["surface_faces"] if "surface_faces" in r else "")
                 rows.append("| %s | %d | %s | %s | %.0f | %.2f | %.1f | %.2f |" % (
                     os.path.basename(frame["frame"])[:-4], target, name, faces, r.get("time_ms", float("nan")),

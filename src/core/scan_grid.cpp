@@ -22,89 +22,17 @@ void ScanPreparationConfig::validate() const {
 
 namespace {
 
-// Fills every 4-connected component of missing depth with at most max_pixels pixels that does not
-// touch the grid border, from its border inwards: each pixel takes the mean depth of its known
-// 4-neighbours. `depth` holds the cropped grid, NaN where missing. Returns the filled mask.
-std::vector<uint8_t> fillSmallHoles(int width, int height, int max_pixels,
-                                    std::vector<float>* depth) {
+// Calls visit(members, touches_border) for every 4-connected component of missing (NaN) pixels of
+// the row-major grid `depth`, with its pixel indices and whether it reaches the grid border.
+template <class Visit>
+void forEachMissingComponent(int width, int height, const std::vector<float>& depth, Visit visit) {
   const int n = width * height;
-  std::vector<uint8_t> filled(n, 0);
-  if (max_pixels <= 0) return filled;
-  std::vector<int> component_id(n, -1), stack, members;
-  auto missing = [&](int i) { return !std::isfinite((*depth)[i]); };
-  int next_id = 0;
-  for (int seed = 0; seed < n; ++seed) {
-    if (!missing(seed) || component_id[seed] >= 0) continue;
-    const int id = next_id++;
-    members.clear();
-    bool touches_border = false, too_big = false;
-    stack.assign(1, seed);
-    component_id[seed] = id;
-    while (!stack.empty()) {
-      const int i = stack.back();
-      stack.pop_back();
-      if (static_cast<int>(members.size()) <= max_pixels) members.push_back(i);
-      too_big = too_big || static_cast<int>(members.size()) > max_pixels;
-      const int col = i % width, row = i / width;
-      touches_border =
-          touches_border || col == 0 || row == 0 || col == width - 1 || row == height - 1;
-      const int neighbours[4] = {col > 0 ? i - 1 : -1, col + 1 < width ? i + 1 : -1,
-                                 row > 0 ? i - width : -1, row + 1 < height ? i + width : -1};
-      for (int j : neighbours) {
-        if (j >= 0 && missing(j) && component_id[j] < 0) {
-          component_id[j] = id;
-          stack.push_back(j);
-        }
-      }
-    }
-    if (touches_border || too_big) continue;
-    // Onion peeling: repeatedly fill the pixels that have a known neighbour.
-    std::vector<int> remaining = members, next;
-    while (!remaining.empty()) {
-      next.clear();
-      std::vector<std::pair<int, float>> layer;
-      for (int i : remaining) {
-        const int col = i % width, row = i / width;
-        const int neighbours[4] = {i - 1, i + 1, i - width, i + width};
-        (void)col;
-        (void)row;
-        float sum = 0.0f;
-        int count = 0;
-        for (int j : neighbours) {
-          if (std::isfinite((*depth)[j])) {
-            sum += (*depth)[j];
-            ++count;
-          }
-        }
-        if (count > 0) {
-          layer.emplace_back(i, sum / count);
-        } else {
-          next.push_back(i);
-        }
-      }
-      for (const auto& fill : layer) {
-        (*depth)[fill.first] = fill.second;
-        filled[fill.first] = 1;
-      }
-      remaining.swap(next);
-    }
-  }
-  return filled;
-}
-
-// For every 4-connected component of missing depth that does not touch the grid border: the
-// largest depth of the known pixels 4-adjacent to it, written into `hole_depth` for each of its
-// pixels (NaN elsewhere). `depth` holds the cropped grid, NaN where missing.
-std::vector<float> enclosedMissingDepths(int width, int height, const std::vector<float>& depth) {
-  const int n = width * height;
-  std::vector<float> hole_depth(n, std::numeric_limits<float>::quiet_NaN());
   std::vector<uint8_t> seen(n, 0);
   std::vector<int> stack, members;
   for (int seed = 0; seed < n; ++seed) {
     if (std::isfinite(depth[seed]) || seen[seed]) continue;
     members.clear();
     bool touches_border = false;
-    float deepest_border = 0.0f;
     stack.assign(1, seed);
     seen[seed] = 1;
     while (!stack.empty()) {
@@ -117,18 +45,76 @@ std::vector<float> enclosedMissingDepths(int width, int height, const std::vecto
       const int neighbours[4] = {col > 0 ? i - 1 : -1, col + 1 < width ? i + 1 : -1,
                                  row > 0 ? i - width : -1, row + 1 < height ? i + width : -1};
       for (int j : neighbours) {
-        if (j < 0) continue;
-        if (std::isfinite(depth[j])) {
-          deepest_border = std::max(deepest_border, depth[j]);
-        } else if (!seen[j]) {
+        if (j >= 0 && !std::isfinite(depth[j]) && !seen[j]) {
           seen[j] = 1;
           stack.push_back(j);
         }
       }
     }
-    if (touches_border || !(deepest_border > 0.0f)) continue;
-    for (int i : members) hole_depth[i] = deepest_border;
+    visit(members, touches_border);
   }
+}
+
+// Fills every 4-connected component of missing depth with at most max_pixels pixels that does not
+// touch the grid border, from its border inwards: each pixel takes the mean depth of its known
+// 4-neighbours. `depth` holds the cropped grid, NaN where missing. Returns the filled mask.
+std::vector<uint8_t> fillSmallHoles(int width, int height, int max_pixels,
+                                    std::vector<float>* depth) {
+  const int n = width * height;
+  std::vector<uint8_t> filled(n, 0);
+  if (max_pixels <= 0) return filled;
+  // Filling a component makes only its own pixels known, so the walk over the others is unchanged.
+  forEachMissingComponent(
+      width, height, *depth, [&](const std::vector<int>& members, bool touches_border) {
+        if (touches_border || static_cast<int>(members.size()) > max_pixels) return;
+        // Onion peeling: repeatedly fill the pixels that have a known neighbour.
+        std::vector<int> remaining = members, next;
+        while (!remaining.empty()) {
+          next.clear();
+          std::vector<std::pair<int, float>> layer;
+          for (int i : remaining) {  // not on the border: all four neighbours exist
+            const int neighbours[4] = {i - 1, i + 1, i - width, i + width};
+            float sum = 0.0f;
+            int count = 0;
+            for (int j : neighbours) {
+              if (std::isfinite((*depth)[j])) {
+                sum += (*depth)[j];
+                ++count;
+              }
+            }
+            if (count > 0) {
+              layer.emplace_back(i, sum / count);
+            } else {
+              next.push_back(i);
+            }
+          }
+          for (const auto& fill : layer) {
+            (*depth)[fill.first] = fill.second;
+            filled[fill.first] = 1;
+          }
+          remaining.swap(next);
+        }
+      });
+  return filled;
+}
+
+// For every 4-connected component of missing depth that does not touch the grid border: the
+// largest depth of the known pixels 4-adjacent to it, written into `hole_depth` for each of its
+// pixels (NaN elsewhere). `depth` holds the cropped grid, NaN where missing.
+std::vector<float> enclosedMissingDepths(int width, int height, const std::vector<float>& depth) {
+  std::vector<float> hole_depth(depth.size(), std::numeric_limits<float>::quiet_NaN());
+  forEachMissingComponent(width, height, depth,
+                          [&](const std::vector<int>& members, bool touches_border) {
+                            if (touches_border) return;
+                            float deepest_border = 0.0f;
+                            for (int i : members) {  // not on the border: all four neighbours exist
+                              for (int j : {i - 1, i + 1, i - width, i + width}) {
+                                if (std::isfinite(depth[j]))
+                                  deepest_border = std::max(deepest_border, depth[j]);
+                              }
+                            }
+                            for (int i : members) hole_depth[i] = deepest_border;
+                          });
   return hole_depth;
 }
 

@@ -19,7 +19,7 @@
 //
 // First step (flat_block_tolerance > 0): blocks of up to 16 x 16 pixels of one type that are flat
 // within the tolerance are replaced by fans at once (coarsenFlatBlocks); on a Kinect frame that
-// removes ~70% of the vertices in ~10 ms, which the queue below would remove one by one at the
+// removes ~70% of the vertices in ~20 ms, which the queue below would remove one by one at the
 // lowest values anyway. The queue then goes on from the coarse mesh.
 //
 // Order of removal. With value_band = 0 it is the thesis's: always the lowest-valued vertex, from
