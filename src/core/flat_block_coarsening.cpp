@@ -109,22 +109,25 @@ FlatBlockReport coarsenFlatBlocks(GridMesh* mesh, double tolerance_m) {
 
   // Live vertices: the corners of every remaining cell, the corners and centres of the blocks.
   std::vector<uint8_t> live(static_cast<size_t>(w) * h, 0);
+  size_t face_bound = 0;  // two faces per remaining cell, at most four per unit of block side
   for (int row = 0; row < cell_rows; ++row) {
     for (int col = 0; col < cells_per_row; ++col) {
       if (covered[static_cast<size_t>(row) * cells_per_row + col]) continue;
       const int v = row * w + col;
       live[v] = live[v + 1] = live[v + w] = live[v + w + 1] = 1;
+      face_bound += 2;
     }
   }
   for (const Block& b : chosen) {
     const int v = b.row0 * w + b.col0;
     live[v] = live[v + b.size] = live[v + b.size * w] = live[v + b.size * w + b.size] = 1;
     live[v + (b.size / 2) * (w + 1)] = 1;
+    face_bound += 4 * b.size;
   }
   std::vector<std::array<int32_t, 3>> faces;
   std::vector<FaceType> types;
-  faces.reserve(2 * (cells.size() - chosen.size()));
-  types.reserve(faces.capacity());
+  faces.reserve(face_bound);
+  types.reserve(face_bound);
   for (int row = 0; row < cell_rows; ++row) {
     for (int col = 0; col < cells_per_row; ++col) {
       const int cell = row * cells_per_row + col;

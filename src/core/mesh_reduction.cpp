@@ -85,8 +85,6 @@ class Reducer {
   }
 
   ReductionReport run() {
-    report_.vertices_before = mesh_.vertexCount();
-    report_.faces_before = mesh_.faceCount();
     fileAll();
     while (!stopped()) {
       if (!buckets_[0].empty()) {

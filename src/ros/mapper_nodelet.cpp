@@ -213,12 +213,14 @@ class MapperNodelet : public nodelet::Nodelet {
     frontiers_pub_.publish(frontierMarkers(surface, params_.planner.min_frontier_area, header));
   }
 
-  bool saveMap(SaveMap::Request& request, SaveMap::Response& response) {
+  // Runs a map service under the lock: success and `done` as the message, or the error.
+  template <class Response, class Action>
+  bool answerMapService(Response& response, const std::string& done, Action action) {
     std::lock_guard<std::mutex> lock(mutex_);
     try {
-      polyhedral_exploration::saveMap(request.path, pipeline_->map());
+      action();
       response.success = true;
-      response.message = "wrote " + request.path;
+      response.message = done;
     } catch (const std::exception& error) {
       response.success = false;
       response.message = error.what();
@@ -226,19 +228,18 @@ class MapperNodelet : public nodelet::Nodelet {
     return true;
   }
 
+  bool saveMap(SaveMap::Request& request, SaveMap::Response& response) {
+    return answerMapService(response, "wrote " + request.path, [&] {
+      polyhedral_exploration::saveMap(request.path, pipeline_->map());
+    });
+  }
+
   bool loadMapService(LoadMap::Request& request, LoadMap::Response& response) {
-    std::lock_guard<std::mutex> lock(mutex_);
-    try {
+    return answerMapService(response, "loaded " + request.path, [&] {
       pipeline_->map() = loadMap(request.path, params_.map);
       planner_.reset();
       publishMap(std_msgs::Header());
-      response.success = true;
-      response.message = "loaded " + request.path;
-    } catch (const std::exception& error) {
-      response.success = false;
-      response.message = error.what();
-    }
-    return true;
+    });
   }
 
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {

@@ -58,9 +58,10 @@ struct ReductionConfig {
   // Metres per full-resolution face a type-boundary removal moves between the frontier and the
   // obstacle region: such a vertex is valued at the larger of its geometric value and this cost,
   // so the type-change budget goes first to the removals that change fewest faces (and the limit
-  // bounds both). 0 (default): geometric value only. On real frames 0.002 reaches ~15% fewer
-  // faces within the budget at the same geometric error per face, but its scans make a worse world
-  // map (more faces, failed unions over the shipped frames), so it is off by default.
+  // bounds both). 0 (default): geometric value only. At 0.002 frame 1305031102.160407 stops at
+  // 1,614 faces instead of 2,050 (`scan_to_polyhedron --target-faces 1294`), but the map of the
+  // shipped frames gets worse: 2 failed unions and 36,056 faces against 0 and 16,682
+  // (`build_map --type-change-cost 0.002`), so it is off by default.
   double type_change_cost = 0.0;
   // Relative width of the value bands removed together (see above); 0: exact lowest-first order.
   double value_band = 0.3;

@@ -26,8 +26,9 @@ struct ScanPreparationConfig {
   // largest depth of the measured pixels around it (at most frontier_distance) instead of to the
   // frontier distance, so that its frontier faces close the hole near the surface rather than a
   // cone of free space through it. false (default): the thesis's rule, all missing data at the
-  // frontier distance. (On the shipped frames true gives a map with 25% fewer faces, but 11 of
-  // 200 frames then fail to union, so maps keep the default for now.)
+  // frontier distance. (`build_map --bound-enclosed-missing 1` on the shipped frames: 0 failed
+  // unions, 14,184 faces against 16,682; but with flat-block scans 11 of 200 frames failed to
+  // union, so maps keep the thesis's rule until their unions are robust.)
   bool bound_enclosed_missing = false;
 
   // Throws std::invalid_argument with the offending parameter unless the values make sense.

@@ -39,7 +39,8 @@ constexpr double kMapScanFrontierDistance = 4.0;
 // Metres. The map's scans are reduced without the flat-block step for now: the unions of the
 // shipped frames are sensitive to any change of the scans, and with flat blocks one of the 200
 // (frame 134) fails in build_map (a face rounding flattens, all five retries too), none without.
-// The step saves ~350 ms per keyframe of ~1.7 s.
+// The step would cut the scan from 567 to 142 ms per keyframe (median, build_map stats of the two
+// map benchmark runs) of ~2.1 s.
 constexpr double kMapScanFlatBlockTolerance = 0.0;
 
 // getopt short options of the scan switches.
