@@ -117,6 +117,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_contribution.cpp
     test/core/test_indexed_min_heap.cpp
     test/core/test_hole_triangulation.cpp
+    test/core/test_scan_grid.cpp
     test/core/test_grid_mesh.cpp
     test/core/test_flat_block_coarsening.cpp
     test/core/test_mesh_reduction.cpp
@@ -127,7 +128,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
   )
-  target_link_libraries(test_core ${PROJECT_NAME}_core)
+  target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_tools)
   target_compile_definitions(test_core PRIVATE
     PE_TUM_DIR="${PE_TUM_DIR}"
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"

@@ -36,7 +36,8 @@ GridMesh GridMesh::triangulate(ScanGrid&& grid, const GridTypingConfig& config) 
   }
   mesh.width_ = W;
   mesh.height_ = H;
-  mesh.crop_ = grid.crop;
+  mesh.column_offset_ = grid.column_offset;
+  mesh.row_offset_ = grid.row_offset;
   mesh.intrinsics_ = grid.intrinsics;
   const int n = W * H;
   mesh.vertices_.resize(n);

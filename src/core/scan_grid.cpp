@@ -18,6 +18,9 @@ void ScanPreparationConfig::validate() const {
     throw std::invalid_argument("min_depth must be >= 0 metres");
   }
   if (fill_holes < 0) throw std::invalid_argument("fill_holes must be >= 0 pixels");
+  if (bound_missing_within < 0) {
+    throw std::invalid_argument("bound_missing_within must be >= 0 pixels");
+  }
 }
 
 namespace {
@@ -118,6 +121,71 @@ std::vector<float> enclosedMissingDepths(int width, int height, const std::vecto
   return hole_depth;
 }
 
+// Sliding maximum over windows of 2 * radius + 1 values of `line` (stride apart, count of them),
+// written back in place; `window_max` and `deque` are scratch space reused between calls.
+void slidingMax(float* line, int count, int stride, int radius, std::vector<float>* window_max,
+                std::vector<int>* deque) {
+  window_max->resize(count);
+  deque->resize(count);
+  int head = 0, tail = 0;  // indices of candidates, their values decreasing
+  int next = 0;            // next value to enter the window
+  for (int i = 0; i < count; ++i) {
+    for (; next < count && next <= i + radius; ++next) {
+      const float value = line[static_cast<size_t>(next) * stride];
+      while (tail > head && line[static_cast<size_t>((*deque)[tail - 1]) * stride] <= value) --tail;
+      (*deque)[tail++] = next;
+    }
+    while ((*deque)[head] < i - radius) ++head;
+    (*window_max)[i] = line[static_cast<size_t>((*deque)[head]) * stride];
+  }
+  for (int i = 0; i < count; ++i) line[static_cast<size_t>(i) * stride] = (*window_max)[i];
+}
+
+// For every pixel: the largest known depth within `radius` pixels in rows and columns (a square
+// window), or NaN where there is none. `depth` holds the cropped grid, NaN where missing.
+std::vector<float> deepestKnownNearby(int width, int height, int radius,
+                                      const std::vector<float>& depth) {
+  std::vector<float> deepest(depth.size());
+  for (size_t i = 0; i < depth.size(); ++i) deepest[i] = std::isfinite(depth[i]) ? depth[i] : -1.0f;
+  std::vector<float> window_max;
+  std::vector<int> deque;
+  for (int row = 0; row < height; ++row) {
+    slidingMax(deepest.data() + static_cast<size_t>(row) * width, width, 1, radius, &window_max,
+               &deque);
+  }
+  for (int col = 0; col < width; ++col) {
+    slidingMax(deepest.data() + col, height, width, radius, &window_max, &deque);
+  }
+  for (float& z : deepest) {
+    if (!(z > 0.0f)) z = std::numeric_limits<float>::quiet_NaN();
+  }
+  return deepest;
+}
+
+// Moves the window's edges inwards past every dead line (at least kDeadLineMissingShare of its
+// pixels missing), one side after another until none of the four edges is dead, keeping at least
+// 2 x 2 pixels. measured(col, row) says whether a frame pixel has depth.
+template <class Measured>
+void cutDeadBorder(const Measured& measured, int* left, int* right, int* top, int* bottom) {
+  auto deadColumn = [&](int col) {
+    int missing = 0;
+    for (int row = *top; row < *bottom; ++row) missing += measured(col, row) ? 0 : 1;
+    return missing >= kDeadLineMissingShare * (*bottom - *top);
+  };
+  auto deadRow = [&](int row) {
+    int missing = 0;
+    for (int col = *left; col < *right; ++col) missing += measured(col, row) ? 0 : 1;
+    return missing >= kDeadLineMissingShare * (*right - *left);
+  };
+  for (bool cut = true; cut;) {
+    cut = false;
+    while (*right - *left > 2 && deadColumn(*left)) ++*left, cut = true;
+    while (*right - *left > 2 && deadColumn(*right - 1)) --*right, cut = true;
+    while (*bottom - *top > 2 && deadRow(*top)) ++*top, cut = true;
+    while (*bottom - *top > 2 && deadRow(*bottom - 1)) --*bottom, cut = true;
+  }
+}
+
 }  // namespace
 
 ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intrinsics,
@@ -128,30 +196,37 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
     throw std::invalid_argument("empty or inconsistent depth image");
   }
   intrinsics.validate(depth.width, depth.height);
-  ScanGrid grid;
-  grid.crop = config.crop;
-  grid.width = depth.width - 2 * config.crop;
-  grid.height = depth.height - 2 * config.crop;
-  if (grid.width < 2 || grid.height < 2) {
+  // The window of the frame that becomes the grid: [left, right) x [top, bottom).
+  int left = config.crop, right = depth.width - config.crop;
+  int top = config.crop, bottom = depth.height - config.crop;
+  if (right - left < 2 || bottom - top < 2) {
     throw std::invalid_argument("crop of " + std::to_string(config.crop) +
                                 " px leaves nothing of a " + std::to_string(depth.width) + "x" +
                                 std::to_string(depth.height) + " frame");
   }
+  const float min_depth = static_cast<float>(config.min_depth);
+  auto measured = [&](int col, int row) {
+    const float z = depth.depth_m[static_cast<size_t>(row) * depth.width + col];
+    return std::isfinite(z) && z >= min_depth && z > 0.0f;
+  };
+  if (config.crop_dead_border) cutDeadBorder(measured, &left, &right, &top, &bottom);
+  ScanGrid grid;
+  grid.column_offset = left;
+  grid.row_offset = top;
+  grid.width = right - left;
+  grid.height = bottom - top;
   grid.intrinsics = intrinsics;
   const size_t n = static_cast<size_t>(grid.width) * grid.height;
   grid.points_camera.resize(n);
   grid.missing.resize(n);
   // The cropped depths, NaN where missing.
   std::vector<float> cropped(n);
-  const float min_depth = static_cast<float>(config.min_depth);
   for (int row = 0; row < grid.height; ++row) {
-    const float* depth_row =
-        depth.depth_m.data() + static_cast<size_t>(row + config.crop) * depth.width + config.crop;
+    const float* depth_row = depth.depth_m.data() + static_cast<size_t>(row + top) * depth.width;
     for (int col = 0; col < grid.width; ++col) {
-      const float z = depth_row[col];
-      const bool valid = std::isfinite(z) && z >= min_depth && z > 0.0f;
+      const bool valid = measured(col + left, row + top);
       cropped[static_cast<size_t>(row) * grid.width + col] =
-          valid ? z : std::numeric_limits<float>::quiet_NaN();
+          valid ? depth_row[col + left] : std::numeric_limits<float>::quiet_NaN();
       grid.valid_count += valid ? 1 : 0;
     }
   }
@@ -159,6 +234,11 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
   std::vector<float> hole_depth;
   if (config.bound_enclosed_missing) {
     hole_depth = enclosedMissingDepths(grid.width, grid.height, cropped);
+  }
+  std::vector<float> nearby_depth;
+  if (config.bound_missing_within > 0) {
+    nearby_depth =
+        deepestKnownNearby(grid.width, grid.height, config.bound_missing_within, cropped);
   }
   const float frontier_distance = static_cast<float>(config.frontier_distance);
   for (int row = 0; row < grid.height; ++row) {
@@ -170,13 +250,16 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
       float z = known ? cropped[i] : frontier_distance;
       if (!known && !hole_depth.empty() && std::isfinite(hole_depth[i])) {
         z = std::min(hole_depth[i], frontier_distance);
+      } else if (!known && !nearby_depth.empty() && std::isfinite(nearby_depth[i])) {
+        z = std::min(nearby_depth[i], frontier_distance);
       }
-      grid.points_camera[i] = intrinsics.pointAtDepth(col + config.crop, row + config.crop, z);
+      grid.points_camera[i] = intrinsics.pointAtDepth(col + left, row + top, z);
     }
   }
   if (grid.valid_count == 0) {
-    throw std::invalid_argument("the frame has no valid depth pixel" +
-                                std::string(config.crop > 0 ? " after cropping" : ""));
+    throw std::invalid_argument(
+        "the frame has no valid depth pixel" +
+        std::string(config.crop > 0 || config.crop_dead_border ? " after cropping" : ""));
   }
   return grid;
 }

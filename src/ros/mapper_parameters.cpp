@@ -45,6 +45,10 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   readDouble(nh, "min_depth", &c.preparation.min_depth);
   read(nh, "fill_holes", &c.preparation.fill_holes);
   read(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
+  scan.bound_missing_within_given = nh.hasParam("bound_missing_within");
+  read(nh, "bound_missing_within", &c.preparation.bound_missing_within);
+  scan.crop_dead_border_given = nh.hasParam("crop_dead_border");
+  read(nh, "crop_dead_border", &c.preparation.crop_dead_border);
   readDouble(nh, "occlusion_angle", &c.typing.occlusion_angle);
   read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
   readDouble(nh, "max_type_change", &c.reduction.max_type_change);

@@ -24,6 +24,8 @@ enum LongOnly {
   kFlatBlockTolerance,
   kFillHoles,
   kBoundEnclosedMissing,
+  kBoundMissingWithin,
+  kCropDeadBorder,
   kOcclusionMinFaces,
 };
 
@@ -46,6 +48,10 @@ void ScanOptions::finishForMap() {
   if (!frontier_distance_given) config.preparation.frontier_distance = kMapScanFrontierDistance;
   if (!flat_block_tolerance_given) {
     config.reduction.flat_block_tolerance = kMapScanFlatBlockTolerance;
+  }
+  if (!crop_dead_border_given) config.preparation.crop_dead_border = kMapScanCropDeadBorder;
+  if (!bound_missing_within_given) {
+    config.preparation.bound_missing_within = kMapScanBoundMissingWithin;
   }
 }
 
@@ -70,6 +76,8 @@ void appendScanLongOptions(std::vector<option>* options) {
       {"flat-block-tolerance", required_argument, nullptr, kFlatBlockTolerance},
       {"fill-holes", required_argument, nullptr, kFillHoles},
       {"bound-enclosed-missing", required_argument, nullptr, kBoundEnclosedMissing},
+      {"bound-missing-within", required_argument, nullptr, kBoundMissingWithin},
+      {"crop-dead-border", required_argument, nullptr, kCropDeadBorder},
       {"occlusion-min-faces", required_argument, nullptr, kOcclusionMinFaces},
   };
   options->insert(options->end(), std::begin(scan), std::end(scan));
@@ -134,6 +142,17 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
       const int flag = parseIntOption("--bound-enclosed-missing", argument);
       if (flag != 0 && flag != 1) throw UsageError("--bound-enclosed-missing takes 0 or 1");
       config.preparation.bound_enclosed_missing = flag == 1;
+      return true;
+    }
+    case kBoundMissingWithin:
+      config.preparation.bound_missing_within = parseIntOption("--bound-missing-within", argument);
+      options->bound_missing_within_given = true;
+      return true;
+    case kCropDeadBorder: {
+      const int flag = parseIntOption("--crop-dead-border", argument);
+      if (flag != 0 && flag != 1) throw UsageError("--crop-dead-border takes 0 or 1");
+      config.preparation.crop_dead_border = flag == 1;
+      options->crop_dead_border_given = true;
       return true;
     }
     case kValueBand:
@@ -220,6 +239,16 @@ std::string scanOptionsHelp() {
          "                            re-projected to the deepest depth around it, not to the\n"
          "                            frontier distance (default " +
          std::to_string(c.preparation.bound_enclosed_missing ? 1 : 0) +
+         ")\n"
+         "      --bound-missing-within N  missing pixels within N pixels of measured depth are\n"
+         "                            re-projected to the deepest depth there (default " +
+         std::to_string(c.preparation.bound_missing_within) + "; 0 = off; for maps " +
+         std::to_string(kMapScanBoundMissingWithin) +
+         ")\n"
+         "      --crop-dead-border 0|1  1: also cut edge rows and columns that are at least 90%\n"
+         "                            missing (default " +
+         std::to_string(c.preparation.crop_dead_border ? 1 : 0) + "; for maps " +
+         std::to_string(kMapScanCropDeadBorder ? 1 : 0) +
          ")\n"
          "      --min-depth M         depths below this count as missing (default " +
          num(c.preparation.min_depth) +

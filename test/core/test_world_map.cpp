@@ -293,12 +293,9 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
 TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   const TumSequence sequence = readTumSequence(PE_TUM_DIR);
   ASSERT_EQ(sequence.frames.size(), 200u);
-  ScanToPolyhedronConfig config;
-  config.reduction.target_faces = 1294;
-  config.reduction.limit = std::numeric_limits<double>::infinity();  // stop at the face target only
-  config.preparation.frontier_distance = kMapScanFrontierDistance;   // as build_map
-  config.reduction.flat_block_tolerance = kMapScanFlatBlockTolerance;
-  MappingPipeline pipeline(config, WorldMap());
+  ScanOptions build_map_defaults;  // the scan configuration of build_map and the mapper nodelet
+  build_map_defaults.finishForMap();
+  MappingPipeline pipeline(build_map_defaults.config, WorldMap());
   int keyframes = 0, repairs = 0;
   for (size_t i = 0; i < sequence.frames.size(); ++i) {
     const TumFrame& frame = sequence.frames[i];

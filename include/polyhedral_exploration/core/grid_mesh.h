@@ -110,7 +110,9 @@ class GridMesh {
 
   int width() const { return width_; }
   int height() const { return height_; }
-  int crop() const { return crop_; }
+  // Grid pixel (col, row) is pixel (col + column_offset(), row + row_offset()) of the image.
+  int column_offset() const { return column_offset_; }
+  int row_offset() const { return row_offset_; }
   const PinholeIntrinsics& intrinsics() const { return intrinsics_; }
 
   // Vertex slots are the grid pixels; removed vertices stay allocated.
@@ -157,7 +159,7 @@ class GridMesh {
   // so the mesh's planarity, is unchanged).
   void setVertexDepth(int v, double depth_m) {
     const PixelPoint p = pixel(v);
-    vertices_[v].point = intrinsics_.pointAtDepth(p.x + crop_, p.y + crop_, depth_m);
+    vertices_[v].point = intrinsics_.pointAtDepth(p.x + column_offset_, p.y + row_offset_, depth_m);
   }
 
   // Removes vertex v and fills its hole with `faces` (which must triangulate the hole: the closed
@@ -205,7 +207,8 @@ class GridMesh {
 
   int width_ = 0;
   int height_ = 0;
-  int crop_ = 0;
+  int column_offset_ = 0;
+  int row_offset_ = 0;
   PinholeIntrinsics intrinsics_;
   std::vector<Vertex> vertices_;
   std::vector<Face> faces_;

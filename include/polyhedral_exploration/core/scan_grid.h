@@ -30,18 +30,37 @@ struct ScanPreparationConfig {
   // unions, 14,184 faces against 16,682; but with flat-block scans 11 of 200 frames failed to
   // union, so maps keep the thesis's rule until their unions are robust.)
   bool bound_enclosed_missing = false;
+  // Pixels. A missing pixel within this many pixels (in rows and columns) of measured depth is
+  // re-projected to the largest measured depth in that window (at most frontier_distance): shadow
+  // bands beside objects, dark or shiny surfaces and dropouts then close as frontier near the
+  // surfaces around them instead of opening thin cones of free space through them, which unions of
+  // many views pile up into spikes. Missing data farther from any measurement (the sensor's dead
+  // border, open views) keeps the frontier distance. 0 (default): the thesis's rule.
+  int bound_missing_within = 0;
+  // After the crop, also cut the rows and columns at the frame's edges in which at least
+  // kDeadLineMissingShare of the pixels are missing: the dead border that depth-to-colour
+  // registration leaves (freiburg1 frames: ~36 rows at the top, ~45 columns at the right). It is
+  // not a view into the unknown but no view at all; re-projected to the frontier distance it claims
+  // cubic metres of free space no sensor saw, and a map's unions carve that through the obstacles
+  // other views observed. false (default): the thesis's rule.
+  bool crop_dead_border = false;
 
   // Throws std::invalid_argument with the offending parameter unless the values make sense.
   void validate() const;
 };
 
+// Share of missing pixels that makes an edge row or column of the frame dead (crop_dead_border).
+constexpr double kDeadLineMissingShare = 0.9;
+
 // Every grid pixel carries a point on its pixel ray: measured points keep their depth; missing ones
 // lie at the frontier distance and are marked (thesis 5.4.2, 5.7.1). Grid pixel (col, row) is
-// pixel (col + crop, row + crop) of the original image.
+// pixel (col + column_offset, row + row_offset) of the original image (the crop, and with
+// crop_dead_border the dead rows and columns cut on the left and top).
 struct ScanGrid {
   int width = 0;
   int height = 0;
-  int crop = 0;
+  int column_offset = 0;
+  int row_offset = 0;
   PinholeIntrinsics intrinsics;                // of the original image
   std::vector<Eigen::Vector3f> points_camera;  // row-major, camera optical frame, metres
   std::vector<uint8_t> missing;                // 1 where the depth was missing (a frontier point)

@@ -21,13 +21,15 @@ struct ScanOptions {
   bool target_faces_given = false;
   bool frontier_distance_given = false;  // -f or --frontier-distance
   bool flat_block_tolerance_given = false;
+  bool crop_dead_border_given = false;
+  bool bound_missing_within_given = false;
 
   // Default stop rule: the contribution limit, unless only --target-faces was given; a tool may
   // default to a face target instead (default_target_faces > 0) when neither was given.
   void finish(int default_target_faces = 0);
   // The defaults of scans that go into a map (build_map, the mapper nodelet), where neither stop
   // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance; and
-  // kMapScanFlatBlockTolerance unless given.
+  // kMapScanFlatBlockTolerance, kMapScanCropDeadBorder and kMapScanBoundMissingWithin unless given.
   void finishForMap();
 };
 
@@ -36,12 +38,19 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
-// Metres. The map's scans are reduced without the flat-block step for now: the unions of the
-// shipped frames are sensitive to any change of the scans, and with flat blocks one of the 200
-// (frame 134) fails in build_map (a face rounding flattens, all five retries too), none without.
-// The step would cut the scan from 567 to 142 ms per keyframe (median, build_map stats of the two
-// map benchmark runs) of ~2.1 s.
+// Metres. The map's scans are reduced without the flat-block step for now: with it, `build_map
+// --flat-block-tolerance 0.005 --keyframe-distance 0.05 --keyframe-angle 5` fails 2 of its 53
+// keyframe unions (block (-1, 0, 0) not closed, even exactly), none without; at the default
+// keyframe rule neither fails. The step would cut the scan from ~500 to ~190 ms per keyframe.
 constexpr double kMapScanFlatBlockTolerance = 0.0;
+// The map's scans cut the sensor's dead border and bound missing data near measurements (within
+// 8 px) by the depth around it, instead of the thesis's cones of free space to the frontier
+// distance, which the unions carved through obstacles other views saw (see
+// ScanPreparationConfig). build_map on the shipped frames: 11.0 m^2 of obstacle surface in 10,768
+// faces, against 5.4 m^2 in 16,682 faces with the thesis's rule (--crop-dead-border 0
+// --bound-missing-within 0); the obstacle area of that map shrank while frames were added.
+constexpr bool kMapScanCropDeadBorder = true;
+constexpr int kMapScanBoundMissingWithin = 8;
 
 // getopt short options of the scan switches.
 extern const char kScanShortOptions[];
