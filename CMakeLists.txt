@@ -122,6 +122,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_flat_block_coarsening.cpp
     test/core/test_mesh_reduction.cpp
     test/core/test_scan_polyhedron.cpp
+    test/core/test_mesh_validation.cpp
     test/core/test_io.cpp
     test/core/test_tum_frames.cpp
     test/core/test_rounding_repair.cpp

@@ -1,6 +1,7 @@
 #include "polyhedral_exploration/core/mesh_validation.h"
 
 #include <CGAL/Exact_predicates_inexact_constructions_kernel.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/polygon_soup_to_polygon_mesh.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Surface_mesh.h>
@@ -36,6 +37,8 @@ std::string MeshValidity::describe() const {
   if (degenerate_faces > 0) add(std::to_string(degenerate_faces) + " degenerate faces");
   if (!self_intersection_checked) add("self-intersection not checked");
   if (self_intersecting) add("self-intersecting");
+  if (self_intersection_checked && !self_intersecting && !bounds_volume)
+    add("does not bound a volume (an inside-out component)");
   if (!(volume_m3 > 0.0)) add("volume " + std::to_string(volume_m3) + " m^3 (not outward)");
   if (euler_characteristic != 2)
     add("Euler characteristic " + std::to_string(euler_characteristic));
@@ -113,6 +116,8 @@ MeshValidity validateMesh(const Polyhedron& mesh, bool check_self_intersections)
       CGAL::Polygon_mesh_processing::polygon_soup_to_polygon_mesh(points, polygons, surface);
       validity.self_intersecting = CGAL::Polygon_mesh_processing::does_self_intersect(surface);
       validity.self_intersection_checked = true;
+      validity.bounds_volume = !validity.self_intersecting && validity.closed() &&
+                               CGAL::Polygon_mesh_processing::does_bound_a_volume(surface);
     }
   }
   return validity;

@@ -7,9 +7,11 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
+#include <CGAL/Polygon_mesh_processing/orientation.h>
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
@@ -150,6 +152,7 @@ struct Defect {
   std::string reason;
   std::vector<CGAL::Bbox_3> regions;  // the corners of the offending faces, the pinched vertices
   bool degenerate_faces = false;      // the reason is a degenerate face
+  bool inside_out = false;            // the reason is an inside-out component
 };
 
 Defect findDefect(const SurfaceMesh& mesh) {
@@ -193,11 +196,47 @@ Defect findDefect(const SurfaceMesh& mesh) {
     defect.reason = "the result intersects itself";
     return defect;
   }
-  if (!(PMP::volume(mesh) > 0.0)) defect.reason = "the result is not outward-oriented";
+  if (!(PMP::volume(mesh) > 0.0)) {
+    defect.reason = "the result is not outward-oriented";
+    return defect;
+  }
+  // Closed, manifold and intersection-free is not enough for the next corefinement: an inside-out
+  // component outside the rest (simplification or rounding can turn a small piece of free space
+  // over) breaks its inside/outside classification, and every later union of the block fails.
+  if (!PMP::does_bound_a_volume(mesh)) {
+    defect.reason = "the result does not bound a volume (an inside-out component)";
+    defect.inside_out = true;
+    // Where: the components oriented inwards (real voids among them; freezing those costs little).
+    SurfaceMesh labelled = mesh;  // (a failure path: the copy carries the component labels)
+    auto component = labelled.add_property_map<Face, std::size_t>("f:component", 0).first;
+    const std::size_t count = PMP::connected_components(labelled, component);
+    std::vector<double> volume(count, 0.0);
+    for (Face f : labelled.faces()) {
+      const auto h = labelled.halfedge(f);
+      volume[component[f]] += CGAL::volume(
+          Kernel::Point_3(CGAL::ORIGIN), labelled.point(labelled.source(h)),
+          labelled.point(labelled.target(h)), labelled.point(labelled.target(labelled.next(h))));
+    }
+    for (Face f : labelled.faces()) {
+      if (volume[component[f]] >= 0.0) continue;
+      for (Vertex v : CGAL::vertices_around_face(labelled.halfedge(f), labelled))
+        defect.regions.push_back(labelled.point(v).bbox());
+    }
+  }
   return defect;
 }
 
 std::string blockDefect(const SurfaceMesh& mesh) { return findDefect(mesh).reason; }
+
+// The defect of `mesh`, after turning its inside-out components the right way out if that was one
+// (PMP::orient_to_bound_a_volume; they are small pieces of free space that a collapse or rounding
+// turned over, and only their orientation is wrong).
+Defect findDefectReorienting(SurfaceMesh* mesh) {
+  Defect defect = findDefect(*mesh);
+  if (!defect.inside_out) return defect;
+  PMP::orient_to_bound_a_volume(*mesh);
+  return findDefect(*mesh);
+}
 
 // Grows each region by `margin` metres on every side and adds it to `frozen`.
 void freeze(const std::vector<CGAL::Bbox_3>& regions, double margin,
@@ -297,7 +336,7 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
     SurfaceMesh simplified = valid;
     simplifyBlockMesh(cube, tolerance, frozen, &simplified);
     times->simplify_ms += clock.lapMs();
-    const Defect defect = findDefect(simplified);
+    const Defect defect = findDefectReorienting(&simplified);
     times->validate_ms += clock.lapMs();
     if (defect.reason.empty()) {
       times->frozen_regions += static_cast<int>(frozen.size());
@@ -369,6 +408,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       snapWalls(key, block_size, &rounded);
       defect = findDefect(rounded);
     }
+    if (defect.inside_out) defect = findDefectReorienting(&rounded);
     times->validate_ms += clock.lapMs();
     if (!defect.reason.empty())
       throw Rejected(reason + "; rounding the exact result: " + defect.reason);

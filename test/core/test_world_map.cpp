@@ -48,7 +48,7 @@ void expectValidBlocks(const WorldMap& map) {
   for (const auto& entry : map.blocks()) {
     const MeshValidity validity = validateMesh(toPolyhedron(entry.second));
     EXPECT_TRUE(validity.closed() && validity.manifold() && validity.degenerate_faces == 0 &&
-                !validity.self_intersecting && validity.volume_m3 > 0.0)
+                !validity.self_intersecting && validity.bounds_volume && validity.volume_m3 > 0.0)
         << "block (" << entry.first.x << ", " << entry.first.y << ", " << entry.first.z
         << "): " << validity.describe();
   }

@@ -18,6 +18,11 @@ struct MeshValidity {
   int degenerate_faces = 0;        // repeated vertex or zero area
   bool self_intersecting = false;  // CGAL PMP::does_self_intersect (only checked when manifold)
   bool self_intersection_checked = false;
+  // CGAL PMP::does_bound_a_volume (checked with self-intersections, when the mesh is free of
+  // them): every connected component outward-oriented, or an inward-oriented void inside another.
+  // Closed, manifold and intersection-free is not enough: an inside-out component outside the rest
+  // breaks the inside/outside classification of CGAL's corefinement.
+  bool bounds_volume = false;
   double volume_m3 = 0.0;        // signed; positive when oriented outward
   int euler_characteristic = 0;  // V - E + F
 
@@ -26,7 +31,7 @@ struct MeshValidity {
   // A closed, manifold, outward-oriented, intersection-free sphere-like solid.
   bool isValidSolid() const {
     return closed() && manifold() && degenerate_faces == 0 && self_intersection_checked &&
-           !self_intersecting && volume_m3 > 0.0 && euler_characteristic == 2;
+           !self_intersecting && bounds_volume && volume_m3 > 0.0 && euler_characteristic == 2;
   }
   // One line naming every defect, or "valid solid".
   std::string describe() const;

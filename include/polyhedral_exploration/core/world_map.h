@@ -12,10 +12,11 @@
 // unions the piece into the block with PMP::corefine_and_compute_union (types carried by a
 // corefinement visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of
 // the two operands coincide, obstacle beats frontier, and free space through a wall beats both),
-// checks the result (closed, manifold, no degenerate face, free of self-intersections; on failure
-// the operation is redone with exact constructions and rounded, vertices that rounding put on the
-// wrong side of a nearly coplanar face pushed back to the exact side; failing that, redone with the
-// scan shrunk a little), and re-simplifies it by edge collapse (block_simplification.h). All blocks
+// checks the result (closed, manifold, no degenerate face, free of self-intersections, bounding a
+// volume, with small inside-out pieces turned the right way out again; on failure the operation is
+// redone with exact constructions and rounded, vertices that rounding put on the wrong side of a
+// nearly coplanar face pushed back to the exact side; failing that, redone with the scan shrunk a
+// little), and re-simplifies it by edge collapse (block_simplification.h). All blocks
 // change together or none does: a scan that fails anywhere leaves the map exactly as it was and is
 // reported with the reason.
 #pragma once

@@ -38,10 +38,12 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
-// Metres. The map's scans are reduced without the flat-block step for now: with it, `build_map
-// --flat-block-tolerance 0.005 --keyframe-distance 0.05 --keyframe-angle 5` fails 2 of its 53
-// keyframe unions (block (-1, 0, 0) not closed, even exactly), none without; at the default
-// keyframe rule neither fails. The step would cut the scan from ~500 to ~190 ms per keyframe.
+// Metres. The map's scans are reduced without the flat-block step for now: its long fan triangles
+// cut the blocks into slivers that the re-simplification must leave frozen to stay valid. With it,
+// `build_map --flat-block-tolerance 0.005 --keyframe-distance 0 --keyframe-angle 0` (every frame
+// unioned) had grown the map to 86,916 faces by frame 160; without it the map ends at 31,404. At
+// the default keyframe rule both integrate every frame. The step would cut the scan from ~500 to
+// ~160 ms per keyframe.
 constexpr double kMapScanFlatBlockTolerance = 0.0;
 // The map's scans cut the sensor's dead border and bound missing data near measurements (within
 // 8 px) by the depth around it, instead of the thesis's cones of free space to the frontier
