@@ -120,8 +120,13 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
     } catch (const std::exception& error) {
       throw std::runtime_error(path + ": a block is not a polyhedron: " + error.what());
     }
-    if (!CGAL::is_closed(blocks.at(entry.first)))
-      throw std::runtime_error(path + ": a block is not closed");
+    // A broken block would fail every later union of it: refused here, with the reason.
+    const std::string defect = blockDefect(blocks.at(entry.first));
+    if (!defect.empty()) {
+      throw std::runtime_error(path + ": block (" + std::to_string(entry.first.x) + ", " +
+                               std::to_string(entry.first.y) + ", " +
+                               std::to_string(entry.first.z) + ") is not valid: " + defect);
+    }
   }
   WorldMap map(config);
   map.restore(std::move(blocks), std::move(keyframes));

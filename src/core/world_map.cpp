@@ -226,8 +226,6 @@ Defect findDefect(const SurfaceMesh& mesh) {
   return defect;
 }
 
-std::string blockDefect(const SurfaceMesh& mesh) { return findDefect(mesh).reason; }
-
 // The defect of `mesh`, after turning its inside-out components the right way out if that was one
 // (PMP::orient_to_bound_a_volume; they are small pieces of free space that a collapse or rounding
 // turned over, and only their orientation is wrong).
@@ -367,7 +365,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     times->boolean_ms += clock.lapMs();
     if (ok) {
       snapWalls(key, block_size, &out);
-      reason = blockDefect(out);
+      reason = findDefect(out).reason;
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
         resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
@@ -448,6 +446,8 @@ Polyhedron erode(const Polyhedron& scan, const Eigen::Vector3d& sensor, double e
 }
 
 }  // namespace
+
+std::string blockDefect(const SurfaceMesh& block) { return findDefect(block).reason; }
 
 void WorldMapConfig::validate() const {
   if (!(block_size > 0.0) || !std::isfinite(block_size)) {

@@ -273,6 +273,29 @@ TEST(WorldMap, LoadRejectsBrokenFiles) {
   }
   EXPECT_THROW(loadMap(path), std::runtime_error);
   EXPECT_THROW(loadMap(tempPath("missing.ply")), std::runtime_error);
+  // A block that is closed, manifold and intersection-free but has an inside-out piece outside the
+  // rest (no union of it would succeed): refused with the block and the reason.
+  Polyhedron block = boxPolyhedron({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, allOf(FaceType::kObstacle));
+  const Polyhedron piece =
+      boxPolyhedron({2.0, 0.0, 0.0}, {2.5, 0.5, 0.5}, allOf(FaceType::kFrontierFar));
+  const int offset = block.vertexCount();
+  block.vertices.insert(block.vertices.end(), piece.vertices.begin(), piece.vertices.end());
+  for (int f = 0; f < piece.faceCount(); ++f) {
+    block.faces.push_back({piece.faces[f][0] + offset, piece.faces[f][2] + offset,
+                           piece.faces[f][1] + offset});  // reversed: inside out
+    block.face_types.push_back(piece.face_types[f]);
+  }
+  WorldMap inside_out;
+  inside_out.restore({{BlockKey{0, 0, 0}, toSurfaceMesh(block)}}, {});
+  saveMap(path, inside_out);
+  try {
+    loadMap(path);
+    FAIL() << "a block with an inside-out piece was loaded";
+  } catch (const std::runtime_error& error) {
+    const std::string what = error.what();
+    EXPECT_NE(what.find("block (0, 0, 0)"), std::string::npos) << what;
+    EXPECT_NE(what.find("does not bound a volume"), std::string::npos) << what;
+  }
   std::remove(path.c_str());
 }
 

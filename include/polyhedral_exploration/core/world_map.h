@@ -119,6 +119,10 @@ struct MapStats {
   double volume_m3 = 0.0;  // of the known free space
 };
 
+// Why `block` is not a valid map block ("" if it is): closed, manifold, no degenerate face, free of
+// self-intersections, of positive volume, bounding a volume (no inside-out component).
+std::string blockDefect(const SurfaceMesh& block);
+
 class WorldMap {
  public:
   explicit WorldMap(const WorldMapConfig& config = WorldMapConfig());
