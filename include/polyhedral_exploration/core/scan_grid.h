@@ -26,9 +26,9 @@ struct ScanPreparationConfig {
   // largest depth of the measured pixels around it (at most frontier_distance) instead of to the
   // frontier distance, so that its frontier faces close the hole near the surface rather than a
   // cone of free space through it. false (default): the thesis's rule, all missing data at the
-  // frontier distance. (`build_map --bound-enclosed-missing 1` on the shipped frames: 0 failed
-  // unions, 14,184 faces against 16,682; but with flat-block scans 11 of 200 frames failed to
-  // union, so maps keep the thesis's rule until their unions are robust.)
+  // frontier distance. Maps bound missing data by bound_missing_within instead; this adds little
+  // to it (`build_map --bound-enclosed-missing 1` on the shipped frames: 10,826 faces and 0 failed
+  // unions, against 10,768 and 0).
   bool bound_enclosed_missing = false;
   // Pixels. A missing pixel within this many pixels (in rows and columns) of measured depth is
   // re-projected to the largest measured depth in that window (at most frontier_distance): shadow

@@ -38,18 +38,18 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
-// Metres. The map's scans are reduced without the flat-block step for now: its long fan triangles
-// cut the blocks into slivers that the re-simplification must leave frozen to stay valid. With it,
-// `build_map --flat-block-tolerance 0.005 --keyframe-distance 0 --keyframe-angle 0` (every frame
-// unioned) had grown the map to 86,916 faces by frame 160; without it the map ends at 31,404. At
-// the default keyframe rule both integrate every frame. The step would cut the scan from ~500 to
+// Metres. The map's scans are reduced without the flat-block step for now. With it, `build_map
+// --flat-block-tolerance 0.005 --keyframe-distance 0 --keyframe-angle 0` (every frame unioned) had
+// grown the map to 86,916 faces by frame 160, against 31,404 at the end without it (why is not yet
+// understood: no simplification was dropped). At the default keyframe rule both integrate all 200
+// frames without a failed union, to about the same size. The step would cut the scan from ~480 to
 // ~160 ms per keyframe.
 constexpr double kMapScanFlatBlockTolerance = 0.0;
 // The map's scans cut the sensor's dead border and bound missing data near measurements (within
 // 8 px) by the depth around it, instead of the thesis's cones of free space to the frontier
 // distance, which the unions carved through obstacles other views saw (see
 // ScanPreparationConfig). build_map on the shipped frames: 11.0 m^2 of obstacle surface in 10,768
-// faces, against 5.4 m^2 in 16,682 faces with the thesis's rule (--crop-dead-border 0
+// faces, against 5.5 m^2 in 16,284 faces with the thesis's rule (--crop-dead-border 0
 // --bound-missing-within 0); the obstacle area of that map shrank while frames were added.
 constexpr bool kMapScanCropDeadBorder = true;
 constexpr int kMapScanBoundMissingWithin = 8;
