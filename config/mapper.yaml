@@ -18,7 +18,7 @@ occlusion_min_faces: 40       # ... in connected groups of at least this many fa
 max_type_change: 0.01         # share of faces whose type the reduction may change
 type_change_cost: 0.0         # metres per face moved across a type boundary (removal order)
 value_band: 0.3               # remove vertices within a factor 1 + this of the lowest value
-flat_block_tolerance: 0.0     # metres: flat blocks of up to 16x16 pixels first (0: off, as build_map)
+flat_block_tolerance: 0.005   # metres: flat blocks of up to 16x16 pixels first (0: off)
 
 # World map
 block_size: 4.0               # metres, edge of the cubic blocks

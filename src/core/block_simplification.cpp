@@ -229,8 +229,14 @@ struct KeepFacesSound {
         const Eigen::Vector3d eb(CGAL::to_double(pb.x()), CGAL::to_double(pb.y()),
                                  CGAL::to_double(pb.z()));
         const Eigen::Vector3d before = (em - ea).cross(eb - ea), after = (x - ea).cross(eb - ea);
-        if (after.squaredNorm() < 4.0 * min_area_squared) return boost::none;
-        if (before.dot(after) < 0.5 * before.norm() * after.norm()) return boost::none;
+        // No face may become (nearly) degenerate; one that already is (a sliver of the
+        // corefinement) may stay so and turn, or the slivers around it could never collapse.
+        const double floor = 4.0 * min_area_squared;  // (twice the area)^2
+        const double before_squared = before.squaredNorm(), after_squared = after.squaredNorm();
+        if (!(after_squared > 0.0)) return boost::none;
+        if (after_squared < floor && after_squared < before_squared) return boost::none;
+        if (before_squared >= floor && before.dot(after) < 0.5 * before.norm() * after.norm())
+          return boost::none;
         changed.emplace_back(approx(pa), placed, approx(pb));
         changed_ids.push_back({static_cast<int>(a.idx()), merged_id, static_cast<int>(b.idx())});
       }

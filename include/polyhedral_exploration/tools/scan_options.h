@@ -38,13 +38,10 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
-// Metres. The map's scans are reduced without the flat-block step for now. With it, `build_map
-// --flat-block-tolerance 0.005 --keyframe-distance 0 --keyframe-angle 0` (every frame unioned) had
-// grown the map to 86,916 faces by frame 160, against 31,404 at the end without it (why is not yet
-// understood: no simplification was dropped). At the default keyframe rule both integrate all 200
-// frames without a failed union, to about the same size. The step would cut the scan from ~480 to
-// ~160 ms per keyframe.
-constexpr double kMapScanFlatBlockTolerance = 0.0;
+// Metres. The map's scans use the flat-block step too (as scan_to_polyhedron; 0 turns it off). It
+// cuts the scan from ~430 to ~140 ms per keyframe (build_map on the shipped frames, 10,440 faces
+// and 0 failed unions against 10,476 and 0 without).
+constexpr double kMapScanFlatBlockTolerance = 0.005;
 // The map's scans cut the sensor's dead border and bound missing data near measurements (within
 // 8 px) by the depth around it, instead of the thesis's cones of free space to the frontier
 // distance, which the unions carved through obstacles other views saw (see
