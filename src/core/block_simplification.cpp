@@ -188,10 +188,10 @@ bool trianglesCross(const typename K::Triangle_3& t, const int ti[3],
   return CGAL::coplanar_orientation(p, q, t[t_third], u[u_third]) == CGAL::POSITIVE;
 }
 
-// Refuses collapses that would leave a face almost degenerate, turn it by more than 60 degrees,
-// or make it cross a face nearby (one touching the collapse's 1-ring): the simplified block must
-// stay a valid polyhedron, and edge collapse knows nothing of self-intersections. Faces farther
-// away are left to the caller's global check.
+// Refuses collapses that would make a face almost degenerate (one that already is may stay so),
+// turn a face with a normal by more than 60 degrees, or make a face cross one nearby (touching the
+// collapse's 1-ring): the simplified block must stay a valid polyhedron, and edge collapse knows
+// nothing of self-intersections. Faces farther away are left to the caller's global check.
 struct KeepFacesSound {
   double min_area_squared;  // m^4
   template <class Profile>
