@@ -7,7 +7,6 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
-#include <CGAL/Polygon_mesh_processing/connected_components.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -152,7 +151,7 @@ struct Defect {
   std::string reason;
   std::vector<CGAL::Bbox_3> regions;  // the corners of the offending faces, the pinched vertices
   bool degenerate_faces = false;      // the reason is a degenerate face
-  bool inside_out = false;            // the reason is an inside-out component
+  bool inside_out = false;  // the reason is an inside-out component (no regions: it is reoriented)
 };
 
 Defect findDefect(const SurfaceMesh& mesh) {
@@ -206,22 +205,6 @@ Defect findDefect(const SurfaceMesh& mesh) {
   if (!PMP::does_bound_a_volume(mesh)) {
     defect.reason = "the result does not bound a volume (an inside-out component)";
     defect.inside_out = true;
-    // Where: the components oriented inwards (real voids among them; freezing those costs little).
-    SurfaceMesh labelled = mesh;  // (a failure path: the copy carries the component labels)
-    auto component = labelled.add_property_map<Face, std::size_t>("f:component", 0).first;
-    const std::size_t count = PMP::connected_components(labelled, component);
-    std::vector<double> volume(count, 0.0);
-    for (Face f : labelled.faces()) {
-      const auto h = labelled.halfedge(f);
-      volume[component[f]] += CGAL::volume(
-          Kernel::Point_3(CGAL::ORIGIN), labelled.point(labelled.source(h)),
-          labelled.point(labelled.target(h)), labelled.point(labelled.target(labelled.next(h))));
-    }
-    for (Face f : labelled.faces()) {
-      if (volume[component[f]] >= 0.0) continue;
-      for (Vertex v : CGAL::vertices_around_face(labelled.halfedge(f), labelled))
-        defect.regions.push_back(labelled.point(v).bbox());
-    }
   }
   return defect;
 }

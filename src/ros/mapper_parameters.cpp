@@ -54,7 +54,6 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   readDouble(nh, "max_type_change", &c.reduction.max_type_change);
   readDouble(nh, "type_change_cost", &c.reduction.type_change_cost);
   readDouble(nh, "value_band", &c.reduction.value_band);
-  scan.flat_block_tolerance_given = nh.hasParam("flat_block_tolerance");
   readDouble(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
   scan.frontier_distance_given = nh.hasParam("frontier_distance");
   readDouble(nh, "frontier_distance", &c.preparation.frontier_distance);

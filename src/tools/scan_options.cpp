@@ -46,9 +46,6 @@ void ScanOptions::finish(int default_target_faces) {
 void ScanOptions::finishForMap() {
   finish(kMapScanTargetFaces);
   if (!frontier_distance_given) config.preparation.frontier_distance = kMapScanFrontierDistance;
-  if (!flat_block_tolerance_given) {
-    config.reduction.flat_block_tolerance = kMapScanFlatBlockTolerance;
-  }
   if (!crop_dead_border_given) config.preparation.crop_dead_border = kMapScanCropDeadBorder;
   if (!bound_missing_within_given) {
     config.preparation.bound_missing_within = kMapScanBoundMissingWithin;
@@ -163,7 +160,6 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
       return true;
     case kFlatBlockTolerance:
       config.reduction.flat_block_tolerance = parseDoubleOption("--flat-block-tolerance", argument);
-      options->flat_block_tolerance_given = true;
       return true;
     case kMinDepth:
       config.preparation.min_depth = parseDoubleOption("--min-depth", argument);
@@ -228,9 +224,8 @@ std::string scanOptionsHelp() {
          "      --flat-block-tolerance M  first replace blocks of up to 16x16 pixels of one type\n"
          "                            whose points lie within M metres of a plane by fans, at\n"
          "                            once (default " +
-         num(c.reduction.flat_block_tolerance) + "; 0 = off; for maps " +
-         num(kMapScanFlatBlockTolerance) +
-         ")\n"
+         num(c.reduction.flat_block_tolerance) +
+         "; 0 = off)\n"
          "      --fill-holes N        fill missing-data components of at most N pixels (sensor\n"
          "                            dropouts) from their border (default " +
          std::to_string(c.preparation.fill_holes) +

@@ -20,7 +20,6 @@ struct ScanOptions {
   bool limit_given = false;
   bool target_faces_given = false;
   bool frontier_distance_given = false;  // -f or --frontier-distance
-  bool flat_block_tolerance_given = false;
   bool crop_dead_border_given = false;
   bool bound_missing_within_given = false;
 
@@ -29,7 +28,9 @@ struct ScanOptions {
   void finish(int default_target_faces = 0);
   // The defaults of scans that go into a map (build_map, the mapper nodelet), where neither stop
   // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance; and
-  // kMapScanFlatBlockTolerance, kMapScanCropDeadBorder and kMapScanBoundMissingWithin unless given.
+  // kMapScanCropDeadBorder and kMapScanBoundMissingWithin unless given. (Map scans use the
+  // flat-block step as single scans do: build_map on the shipped frames, 10,440 faces and 0 failed
+  // unions with it, 10,476 and 0 with --flat-block-tolerance 0; scan ~140 against ~430 ms.)
   void finishForMap();
 };
 
@@ -38,10 +39,6 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // thesis's 8 m: every view's far cap is swept through the map, and at 8 m a turn of a few degrees
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
-// Metres. The map's scans use the flat-block step too (as scan_to_polyhedron; 0 turns it off). It
-// cuts the scan from ~430 to ~140 ms per keyframe (build_map on the shipped frames, 10,440 faces
-// and 0 failed unions against 10,476 and 0 without).
-constexpr double kMapScanFlatBlockTolerance = 0.005;
 // The map's scans cut the sensor's dead border and bound missing data near measurements (within
 // 8 px) by the depth around it, instead of the thesis's cones of free space to the frontier
 // distance, which the unions carved through obstacles other views saw (see
