@@ -7,7 +7,7 @@ bool keyframe                 # the frame's scan was unioned into the map
 string union_status           # "ok", "ok: no new view (...)", or why the frame was rejected
 
 float64 scan_ms               # depth frame -> world-frame polyhedron (0 for a known view)
-float64 union_ms              # clipping to blocks and unions, milliseconds
+float64 union_ms              # settling into the map, clipping to blocks and unions, milliseconds
 float64 simplify_ms           # re-simplification of the changed blocks, milliseconds
 float64 validate_ms           # validity checks, milliseconds
 float64 other_ms              # the rest of the union: face types, copies, storing blocks, ms

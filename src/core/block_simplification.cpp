@@ -212,9 +212,17 @@ struct KeepFacesSound {
                             CGAL::to_double(placement->z()));
     // The merged vertex gets v0's id; the faces that change, as they will be.
     const int merged_id = static_cast<int>(v0.idx());
-    std::vector<Triangle> changed;
-    std::vector<std::array<int, 3>> changed_ids;
-    std::vector<typename Profile::Triangle_mesh::Face_index> old_faces;
+    // Reused between calls (the filter runs for every collapse considered).
+    using FaceIndex = typename Profile::Triangle_mesh::Face_index;
+    thread_local std::vector<Triangle> changed;
+    thread_local std::vector<CGAL::Bbox_3> changed_boxes;
+    thread_local std::vector<std::array<int, 3>> changed_ids;
+    thread_local std::vector<FaceIndex> old_faces, nearby;
+    changed.clear();
+    changed_boxes.clear();
+    changed_ids.clear();
+    old_faces.clear();
+    nearby.clear();
     for (const auto moved : {v0, v1}) {
       for (const auto h : CGAL::halfedges_around_target(moved, mesh)) {
         if (mesh.is_border(h)) continue;
@@ -238,37 +246,44 @@ struct KeepFacesSound {
         if (before_squared >= floor && before.dot(after) < 0.5 * before.norm() * after.norm())
           return boost::none;
         changed.emplace_back(approx(pa), placed, approx(pb));
+        changed_boxes.push_back(changed.back().bbox());
         changed_ids.push_back({static_cast<int>(a.idx()), merged_id, static_cast<int>(b.idx())});
       }
     }
     // The faces around the ring that stay as they are.
-    std::vector<typename Profile::Triangle_mesh::Face_index> nearby;
     for (const auto moved : {v0, v1}) {
       for (const auto ring : CGAL::vertices_around_target(mesh.halfedge(moved), mesh)) {
         for (const auto f : CGAL::faces_around_target(mesh.halfedge(ring), mesh)) {
-          if (f == Profile::Triangle_mesh::null_face()) continue;
-          if (std::find(old_faces.begin(), old_faces.end(), f) != old_faces.end()) continue;
-          if (std::find(nearby.begin(), nearby.end(), f) != nearby.end()) continue;
-          nearby.push_back(f);
+          if (f != Profile::Triangle_mesh::null_face()) nearby.push_back(f);
         }
       }
     }
+    std::sort(nearby.begin(), nearby.end());
+    nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
+    std::sort(old_faces.begin(), old_faces.end());
+    // Pairs whose boxes are apart cannot cross (the exact tests are the filter's cost).
     for (size_t i = 0; i < changed.size(); ++i) {
       for (size_t j = i + 1; j < changed.size(); ++j) {
-        if (trianglesCross<K>(changed[i], changed_ids[i].data(), changed[j],
+        if (CGAL::do_overlap(changed_boxes[i], changed_boxes[j]) &&
+            trianglesCross<K>(changed[i], changed_ids[i].data(), changed[j],
                               changed_ids[j].data())) {
           return boost::none;
         }
       }
-      for (const auto f : nearby) {
-        int ids[3], k = 0;
-        K::Point_3 corners[3];
-        for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-          ids[k] = (v == v1) ? merged_id : static_cast<int>(v.idx());
-          corners[k++] = approx(mesh.point(v));
-        }
-        if (trianglesCross<K>(changed[i], changed_ids[i].data(),
-                              Triangle(corners[0], corners[1], corners[2]), ids)) {
+    }
+    for (const auto f : nearby) {
+      if (std::binary_search(old_faces.begin(), old_faces.end(), f)) continue;
+      int ids[3], k = 0;
+      K::Point_3 corners[3];
+      for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+        ids[k] = (v == v1) ? merged_id : static_cast<int>(v.idx());
+        corners[k++] = approx(mesh.point(v));
+      }
+      const Triangle face(corners[0], corners[1], corners[2]);
+      const CGAL::Bbox_3 box = face.bbox();
+      for (size_t i = 0; i < changed.size(); ++i) {
+        if (CGAL::do_overlap(changed_boxes[i], box) &&
+            trianglesCross<K>(changed[i], changed_ids[i].data(), face, ids)) {
           return boost::none;
         }
       }

@@ -7,6 +7,7 @@
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
+#include <CGAL/AABB_triangle_primitive.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -154,7 +155,11 @@ struct Defect {
   bool inside_out = false;  // the reason is an inside-out component (no regions: it is reoriented)
 };
 
-Defect findDefect(const SurfaceMesh& mesh) {
+// What findDefect checks: everything, or only the cheap part (closed, manifold, no degenerate face)
+// when the full check follows on the simplified mesh.
+enum class Checks { kAll, kTopology };
+
+Defect findDefect(const SurfaceMesh& mesh, Checks checks = Checks::kAll) {
   Defect defect;
   if (mesh.is_empty()) return defect;
   if (!CGAL::is_closed(mesh)) {
@@ -182,7 +187,7 @@ Defect findDefect(const SurfaceMesh& mesh) {
     for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
       defect.regions.push_back(mesh.point(v).bbox());
   }
-  if (!defect.reason.empty()) return defect;
+  if (!defect.reason.empty() || checks == Checks::kTopology) return defect;
   std::vector<std::pair<Face, Face>> crossing;
   PMP::self_intersections(mesh, std::back_inserter(crossing));
   for (const auto& pair : crossing) {
@@ -243,39 +248,57 @@ int rankInUnion(FaceType type) {  // free space continuing through a wall beats 
 // of higher rank.
 void resolveCoincidentTypes(const SurfaceMesh& a, const SurfaceMesh& b, int (*rank)(FaceType),
                             SurfaceMesh* out) {
-  using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+  using Triangles = std::vector<Kernel::Triangle_3>;
+  using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
-  auto out_types = typesOf(*out);
   auto triangleOf = [](const SurfaceMesh& mesh, Face f) {
     const auto h = mesh.halfedge(f);
     return Kernel::Triangle_3(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
                               mesh.point(mesh.target(mesh.next(h))));
   };
-  std::vector<Face> candidates;
+  const FaceType all_types[] = {FaceType::kObstacle, FaceType::kFrontierFar,
+                                FaceType::kFrontierSide, FaceType::kFrontierOcclusion,
+                                FaceType::kBlockBoundary};
+  int lowest = rank(all_types[0]), highest = lowest;
+  for (FaceType type : all_types) {
+    lowest = std::min(lowest, rank(type));
+    highest = std::max(highest, rank(type));
+  }
+  // The operand faces that can win somewhere: those above the lowest rank, in one tree.
+  Triangles triangles;
+  std::vector<FaceType> types;
   for (const SurfaceMesh* operand : {&a, &b}) {
-    if (operand->is_empty()) continue;
-    Tree tree(faces(*operand).first, faces(*operand).second, *operand);
-    for (Face f : out->faces()) {
-      const FaceType current = static_cast<FaceType>(out_types[f]);
-      if (rank(current) >= 4) continue;
-      const Kernel::Triangle_3 triangle = triangleOf(*out, f);
-      const Kernel::Point_3 centroid = CGAL::centroid(triangle);
-      // Operand faces whose boxes hold the centroid (a box query: no distance search).
-      const double e = 1e-9;
-      candidates.clear();
-      tree.all_intersected_primitives(
-          CGAL::Bbox_3(centroid.x() - e, centroid.y() - e, centroid.z() - e, centroid.x() + e,
-                       centroid.y() + e, centroid.z() + e),
-          std::back_inserter(candidates));
-      const Kernel::Vector_3 n_out = triangle.supporting_plane().orthogonal_vector();
-      for (Face g : candidates) {
-        const FaceType other = faceTypeOf(*operand, g);
-        if (rank(other) <= rank(static_cast<FaceType>(out_types[f]))) continue;
-        const Kernel::Triangle_3 face = triangleOf(*operand, g);
-        if (face.is_degenerate() || CGAL::squared_distance(face, centroid) > 1e-20) continue;
-        if (n_out * face.supporting_plane().orthogonal_vector() > 0)
-          out_types[f] = static_cast<uint8_t>(other);
-      }
+    for (Face g : operand->faces()) {
+      const FaceType type = faceTypeOf(*operand, g);
+      if (rank(type) <= lowest) continue;
+      Kernel::Triangle_3 triangle = triangleOf(*operand, g);
+      if (triangle.is_degenerate()) continue;
+      triangles.push_back(std::move(triangle));
+      types.push_back(type);
+    }
+  }
+  if (triangles.empty()) return;
+  const Tree tree(triangles.cbegin(), triangles.cend());
+  auto out_types = typesOf(*out);
+  std::vector<Triangles::const_iterator> candidates;
+  for (Face f : out->faces()) {
+    if (rank(static_cast<FaceType>(out_types[f])) >= highest) continue;
+    const Kernel::Triangle_3 triangle = triangleOf(*out, f);
+    const Kernel::Point_3 centroid = CGAL::centroid(triangle);
+    // Operand faces whose boxes hold the centroid (a box query: no distance search).
+    const double e = 1e-9;
+    candidates.clear();
+    tree.all_intersected_primitives(
+        CGAL::Bbox_3(centroid.x() - e, centroid.y() - e, centroid.z() - e, centroid.x() + e,
+                     centroid.y() + e, centroid.z() + e),
+        std::back_inserter(candidates));
+    const Kernel::Vector_3 n_out = triangle.supporting_plane().orthogonal_vector();
+    for (const auto candidate : candidates) {
+      const FaceType other = types[candidate - triangles.cbegin()];
+      if (rank(other) <= rank(static_cast<FaceType>(out_types[f]))) continue;
+      if (CGAL::squared_distance(*candidate, centroid) > 1e-20) continue;
+      if (n_out * candidate->supporting_plane().orthogonal_vector() > 0)
+        out_types[f] = static_cast<uint8_t>(other);
     }
   }
 }
@@ -305,15 +328,41 @@ bool corefine(BooleanOperation op, Mesh& a, Mesh& b, Mesh& out) {
                                                       CGAL::parameters::visitor(visitor));
 }
 
+// `mesh` simplified within `tolerance` (not if it is off or the mesh is a bare box) and its defect
+// after the full check.
+Defect simplifyAndCheck(const SurfaceMesh& mesh, const Kernel::Iso_cuboid_3& cube,
+                        const SimplifyTolerance& tolerance, const std::vector<CGAL::Bbox_3>& frozen,
+                        StageTimes* times, SurfaceMesh* simplified) {
+  StageClock clock;
+  *simplified = mesh;
+  if (!tolerance.off() && mesh.number_of_faces() > 12)
+    simplifyBlockMesh(cube, tolerance, frozen, simplified);
+  times->simplify_ms += clock.lapMs();
+  const Defect defect = findDefectReorienting(simplified);
+  times->validate_ms += clock.lapMs();
+  return defect;
+}
+
 // `valid` re-simplified within `tolerance`. Where a simplification breaks the block (a collapse
 // folds a face through one farther away than the simplifier checks), it is redone with the corners
 // of the offending faces frozen; if that does not converge, the block stays unsimplified.
+// `first_defect`: the defect of the simplification without frozen places, if the caller tried it.
 SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboid_3& cube,
-                               const SimplifyTolerance& tolerance, StageTimes* times) {
+                               const SimplifyTolerance& tolerance, StageTimes* times,
+                               const Defect* first_defect = nullptr) {
   if (tolerance.off() || valid.number_of_faces() <= 12) return valid;
-  StageClock clock;
   std::vector<CGAL::Bbox_3> frozen;
-  for (int round = 0; round < kSimplificationRounds; ++round) {
+  int round = 0;
+  if (first_defect != nullptr) {
+    if (first_defect->regions.empty()) {
+      ++times->simplifications_dropped;
+      return valid;
+    }
+    freeze(first_defect->regions, 1e-9, &frozen);
+    round = 1;
+  }
+  StageClock clock;
+  for (; round < kSimplificationRounds; ++round) {
     SurfaceMesh simplified = valid;
     simplifyBlockMesh(cube, tolerance, frozen, &simplified);
     times->simplify_ms += clock.lapMs();
@@ -332,9 +381,8 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
 
 // a op b with face types, simplified within `tolerance` (0: not simplified), as a valid block.
 // Double precision first; if its rounded intersection points leave the result invalid, the
-// operation is redone with exact constructions and the result simplified exactly *before* it is
-// rounded (the micro-slivers that rounding cannot survive are the first to collapse), then checked.
-// Throws Rejected with the reason when neither works.
+// operation is redone with exact constructions, rounded, repaired where rounding broke it, checked
+// and then simplified. Throws Rejected with the reason when neither works.
 SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, BooleanOperation op,
                              const BlockKey& key, double block_size,
                              const SimplifyTolerance& tolerance, StageTimes* times) {
@@ -348,11 +396,21 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     times->boolean_ms += clock.lapMs();
     if (ok) {
       snapWalls(key, block_size, &out);
-      reason = findDefect(out).reason;
+      reason = findDefect(out, Checks::kTopology).reason;
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
         resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
-        return simplifyValidBlock(out, cube, tolerance, times);
+        // The full check (self-intersections, orientation) runs on the simplified result; the
+        // unsimplified one is checked only when that fails, to tell a corefinement that rounding
+        // broke (redone exactly) from a simplification that broke the block (redone with frozen
+        // places).
+        SurfaceMesh simplified;
+        const Defect first = simplifyAndCheck(out, cube, tolerance, {}, times, &simplified);
+        if (first.reason.empty()) return simplified;
+        clock.lapMs();
+        reason = findDefect(out).reason;
+        times->validate_ms += clock.lapMs();
+        if (reason.empty()) return simplifyValidBlock(out, cube, tolerance, times, &first);
       }
     } else {
       reason = "the corefinement could not build a manifold result";
@@ -446,6 +504,7 @@ void WorldMapConfig::validate() const {
     throw std::invalid_argument("far_frontier_erosion must be >= 0 metres");
   if (!(change_tolerance >= 0.0))
     throw std::invalid_argument("change_tolerance must be >= 0 metres");
+  if (!(settle_depth >= 0.0)) throw std::invalid_argument("settle_depth must be >= 0 metres");
   if (!(min_change_area >= 0.0)) throw std::invalid_argument("min_change_area must be >= 0 m^2");
   if (union_retries < 0) throw std::invalid_argument("union_retries must be >= 0");
   if (!(keyframe_distance >= 0.0) || !(keyframe_angle >= 0.0)) {
@@ -468,10 +527,12 @@ namespace {
 using ScanPrimitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
 using ScanTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, ScanPrimitive>>;
 
-// A point on the scan's surface and the area it stands for.
+// A point on the scan's surface, the area it stands for, and whether it is observed surface (on an
+// obstacle face) rather than frontier.
 struct SurfaceSample {
   Kernel::Point_3 point;
   double area_m2;
+  bool observed;
 };
 
 // Points on the scan's surface, at most `spacing` apart on large faces, binned by block.
@@ -479,13 +540,15 @@ std::map<BlockKey, std::vector<SurfaceSample>> surfaceSamples(const SurfaceMesh&
                                                               double block_size, double spacing) {
   std::map<BlockKey, std::vector<SurfaceSample>> bins;
   double area = 0.0;
+  bool observed = false;
   auto add = [&](const Kernel::Point_3& p) {
     const BlockKey key{static_cast<int32_t>(std::floor(p.x() / block_size)),
                        static_cast<int32_t>(std::floor(p.y() / block_size)),
                        static_cast<int32_t>(std::floor(p.z() / block_size))};
-    bins[key].push_back(SurfaceSample{p, area});
+    bins[key].push_back(SurfaceSample{p, area, observed});
   };
   for (Face f : scan.faces()) {
+    observed = faceTypeOf(scan, f) == FaceType::kObstacle;
     const auto h = scan.halfedge(f);
     const Kernel::Point_3 a = scan.point(scan.source(h)), b = scan.point(scan.target(h)),
                           c = scan.point(scan.target(scan.next(h)));
@@ -518,10 +581,11 @@ bool isFullCube(const SurfaceMesh& mesh) {
 }  // namespace
 
 struct WorldMap::BlockIndex {
-  explicit BlockIndex(const SurfaceMesh& mesh)
-      : tree(faces(mesh).first, faces(mesh).second, mesh), inside(tree) {
+  explicit BlockIndex(const SurfaceMesh& block)
+      : mesh(&block), tree(faces(block).first, faces(block).second, block), inside(tree) {
     tree.accelerate_distance_queries();
   }
+  const SurfaceMesh* mesh;
   ScanTree tree;
   CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside;
 
@@ -529,12 +593,80 @@ struct WorldMap::BlockIndex {
   double outsideDistance(const Kernel::Point_3& p) const {
     return inside(p) == CGAL::ON_UNBOUNDED_SIDE ? std::sqrt(tree.squared_distance(p)) : 0.0;
   }
+  // Whether the scan's surface at `sample` tells the block something new: it lies more than
+  // `tolerance` outside the block's free space, or it is observed surface within `tolerance` of a
+  // frontier of the block (the scan sees a surface where the block only knows its free space ends).
+  bool isNews(const SurfaceSample& sample, double tolerance) const {
+    const bool outside = inside(sample.point) == CGAL::ON_UNBOUNDED_SIDE;
+    if (!outside && !sample.observed) return false;
+    const auto nearest = tree.closest_point_and_primitive(sample.point);
+    const bool near = CGAL::squared_distance(sample.point, nearest.first) <= tolerance * tolerance;
+    if (!near) return outside;
+    return sample.observed && isFrontier(faceTypeOf(*mesh, nearest.second));
+  }
 };
 
 const WorldMap::BlockIndex& WorldMap::indexOf(const BlockKey& key) const {
   auto& index = indices_[key];
   if (!index) index = std::make_shared<BlockIndex>(blocks_.at(key));
   return *index;
+}
+
+Polyhedron WorldMap::settleIntoMap(const Polyhedron& scan_world,
+                                   const Eigen::Vector3d& sensor_world) const {
+  const double reach = config_.change_tolerance, depth = config_.settle_depth;
+  if (blocks_.empty() || !(depth > 0.0) || !(reach > 0.0)) return scan_world;
+  std::vector<uint8_t> observed(scan_world.vertices.size(), 0);
+  for (int f = 0; f < scan_world.faceCount(); ++f) {
+    if (scan_world.face_types[f] != FaceType::kObstacle) continue;
+    for (int corner : scan_world.faces[f]) observed[corner] = 1;
+  }
+  const double size = config_.block_size;
+  auto keyOf = [size](const Eigen::Vector3d& p) {
+    return BlockKey{static_cast<int32_t>(std::floor(p.x() / size)),
+                    static_cast<int32_t>(std::floor(p.y() / size)),
+                    static_cast<int32_t>(std::floor(p.z() / size))};
+  };
+  using Hit = ScanTree::Intersection_and_primitive_id<Kernel::Segment_3>::Type;
+  std::vector<Hit> hits;
+  Polyhedron settled = scan_world;
+  for (size_t i = 0; i < settled.vertices.size(); ++i) {
+    Eigen::Vector3d& v = settled.vertices[i];
+    Eigen::Vector3d ray = v - sensor_world;
+    const double range = ray.norm();
+    if (!(range > 2.0 * (reach + depth))) continue;  // the sensor's own vertex, or too near it
+    ray /= range;
+    // Where along the ray, from `reach` before the vertex to `depth` beyond it, the ray leaves the
+    // map's free space (through a face the vertex may settle onto) nearest to the vertex.
+    const Eigen::Vector3d from = sensor_world + ray * (range - reach),
+                          to = sensor_world + ray * (range + depth);
+    const Kernel::Segment_3 segment(Kernel::Point_3(from.x(), from.y(), from.z()),
+                                    Kernel::Point_3(to.x(), to.y(), to.z()));
+    const BlockKey keys[2] = {keyOf(from), keyOf(to)};
+    double exit_range = INFINITY;
+    for (int k = 0; k < (keys[1] == keys[0] ? 1 : 2); ++k) {
+      const auto block = blocks_.find(keys[k]);
+      if (block == blocks_.end() || isFullCube(block->second)) continue;
+      const SurfaceMesh& mesh = block->second;
+      hits.clear();
+      indexOf(keys[k]).tree.all_intersections(segment, std::back_inserter(hits));
+      for (const Hit& hit : hits) {
+        const Kernel::Point_3* p = boost::get<Kernel::Point_3>(&hit.first);
+        const FaceType type = faceTypeOf(mesh, hit.second);
+        if (p == nullptr || type == FaceType::kBlockBoundary) continue;  // walls are no exit
+        if (observed[i] && type != FaceType::kObstacle) continue;
+        const auto h = mesh.halfedge(hit.second);
+        const Kernel::Vector_3 normal =
+            CGAL::cross_product(mesh.point(mesh.target(h)) - mesh.point(mesh.source(h)),
+                                mesh.point(mesh.target(mesh.next(h))) - mesh.point(mesh.source(h)));
+        if (!(normal * Kernel::Vector_3(ray.x(), ray.y(), ray.z()) > 0.0)) continue;  // an entry
+        const double at = (Eigen::Vector3d(p->x(), p->y(), p->z()) - sensor_world).dot(ray);
+        if (std::abs(at - range) < std::abs(exit_range - range)) exit_range = at;
+      }
+    }
+    if (std::isfinite(exit_range)) v = sensor_world + ray * std::min(range, exit_range - depth);
+  }
+  return settled;
 }
 
 IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
@@ -558,6 +690,11 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     for (const auto& v : scan_world.vertices) {
       if (!v.allFinite()) throw Rejected("the scan has a non-finite vertex");
     }
+    // The scan shrunk and settled into the map (where it agrees with it), as it is unioned.
+    const Polyhedron settled = settleIntoMap(
+        erode(scan_world, sensor_world, config_.scan_erosion, config_.far_frontier_erosion),
+        sensor_world);
+    report.settle_ms = clock.lapMs();
     // The scan, perturbed for retry k: shrunk by a little more, and shifted by half that much.
     // (Shrinking alone slides vertices along their rays, which leaves the side faces in their
     // planes through the sensor; the shift moves those too.)
@@ -567,8 +704,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
       const Eigen::Vector3d shift = 0.5 * shrink * Eigen::Vector3d(0.48, 0.64, 0.6).normalized();
       SurfaceMesh mesh;
       try {
-        Polyhedron perturbed = erode(scan_world, sensor_world, config_.scan_erosion + shrink,
-                                     config_.far_frontier_erosion);
+        Polyhedron perturbed = erode(settled, sensor_world, shrink, 0.0);
         for (Eigen::Vector3d& v : perturbed.vertices) v += shift;
         mesh = toSurfaceMesh(perturbed);
       } catch (const std::exception& error) {
@@ -603,15 +739,15 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           }
           ++report.blocks_touched;
           if (existing != blocks_.end()) {
-            // Does the scan extend this block's free space by more than the tolerance anywhere?
+            // Does the scan extend this block's free space by more than the tolerance anywhere, or
+            // see a surface where the block has a frontier?
             if (isFullCube(existing->second)) continue;
             const BlockIndex& index = indexOf(key);
             bool extends = false;
             if (in_block != samples.end()) {
               double new_area = 0.0;
               for (const auto& sample : in_block->second) {
-                if (index.outsideDistance(sample.point) > config_.change_tolerance)
-                  new_area += sample.area_m2;
+                if (index.isNews(sample, config_.change_tolerance)) new_area += sample.area_m2;
                 if (new_area >= config_.min_change_area) {
                   extends = true;
                   break;

@@ -26,6 +26,8 @@ const MapSwitch kMapSwitches[] = {
      "pull each scan's far frontier in towards its sensor by this much more, metres"},
     {"change-tolerance", &WorldMapConfig::change_tolerance,
      "a block is updated only where the scan extends it by more than this, metres; 0 = always"},
+    {"settle-depth", &WorldMapConfig::settle_depth,
+     "scan vertices within --change-tolerance of the map are moved this deep into it, metres"},
     {"min-change-area", &WorldMapConfig::min_change_area,
      "... over at least this area, square metres"},
     {"keyframe-distance", &WorldMapConfig::keyframe_distance,

@@ -126,6 +126,119 @@ TEST(WorldMap, CoveredFrontierDisappearsAndPartlyCoveredFrontierIsSplit) {
   }
 }
 
+// A star-shaped view from `sensor` (looking along +z): an n x n grid of vertices on the rays
+// (u, v, 1), u and v in [-0.5, 0.5], at depth(i, j) metres along z, typed type(i, j) per grid quad;
+// the grid's border joined to the sensor by frontier-side faces.
+template <class Depth, class Type>
+Polyhedron viewPolyhedron(const Eigen::Vector3d& sensor, int n, Depth depth, Type type) {
+  Polyhedron view;
+  auto at = [n](int i, int j) { return 1 + i + n * j; };
+  view.vertices.push_back(sensor);
+  for (int j = 0; j < n; ++j) {
+    for (int i = 0; i < n; ++i) {
+      const double u = -0.5 + static_cast<double>(i) / (n - 1),
+                   v = -0.5 + static_cast<double>(j) / (n - 1);
+      view.vertices.push_back(sensor + depth(i, j) * Eigen::Vector3d(u, v, 1.0));
+    }
+  }
+  for (int j = 0; j + 1 < n; ++j) {
+    for (int i = 0; i + 1 < n; ++i) {
+      const FaceType t = type(i, j);
+      view.faces.push_back({at(i, j), at(i + 1, j), at(i + 1, j + 1)});
+      view.faces.push_back({at(i, j), at(i + 1, j + 1), at(i, j + 1)});
+      view.face_types.insert(view.face_types.end(), 2, t);
+    }
+  }
+  // The border, counter-clockwise seen from +z; each edge (p, q) closes with face (q, p, sensor).
+  std::vector<int> border;
+  for (int i = 0; i + 1 < n; ++i) border.push_back(at(i, 0));
+  for (int j = 0; j + 1 < n; ++j) border.push_back(at(n - 1, j));
+  for (int i = n - 1; i > 0; --i) border.push_back(at(i, n - 1));
+  for (int j = n - 1; j > 0; --j) border.push_back(at(0, j));
+  for (size_t k = 0; k < border.size(); ++k) {
+    view.faces.push_back({border[(k + 1) % border.size()], border[k], 0});
+    view.face_types.push_back(FaceType::kFrontierSide);
+  }
+  return view;
+}
+
+Eigen::Isometry3d sensorAt(const Eigen::Vector3d& position) {
+  Eigen::Isometry3d pose = Eigen::Isometry3d::Identity();
+  pose.translation() = position;
+  return pose;
+}
+
+// Views unioned wherever they say something new, with the change test and settling at their
+// defaults: the configuration of the real map without its keyframe rule and far-frontier erosion.
+WorldMapConfig changeTestConfig() {
+  WorldMapConfig config;
+  config.keyframe_distance = 0.0;
+  config.keyframe_angle = 0.0;
+  config.far_frontier_erosion = 0.0;
+  return config;
+}
+
+TEST(WorldMap, SurfaceSeenJustBehindAFrontierIsMapped) {
+  // The first view ends at a frontier 1 m away; the second sees a wall 3 cm behind it (less than
+  // the change tolerance, so its free space alone would not update the map).
+  WorldMap map(changeTestConfig());
+  const Eigen::Vector3d sensor(2.0, 2.0, 0.5);
+  auto constant = [](double d) { return [d](int, int) { return d; }; };
+  auto all = [](FaceType t) { return [t](int, int) { return t; }; };
+  ASSERT_TRUE(map.integrate(viewPolyhedron(sensor, 9, constant(1.0), all(FaceType::kFrontierFar)),
+                            sensorAt(sensor))
+                  .ok);
+  EXPECT_NEAR(map.stats().obstacle_area_m2, 0.0, 1e-12);
+  const Eigen::Vector3d second(2.03, 2.02, 0.5);
+  const IntegrationReport report = map.integrate(
+      viewPolyhedron(second, 9, constant(1.03), all(FaceType::kObstacle)), sensorAt(second));
+  ASSERT_TRUE(report.ok) << report.status;
+  EXPECT_EQ(report.blocks_changed, 1);
+  // The wall, 1.03 m x 1.03 m, is in the map (observed vertices never settle onto a frontier).
+  EXPECT_GT(map.stats().obstacle_area_m2, 0.9 * 1.03 * 1.03);
+  expectValidBlocks(map);
+}
+
+TEST(WorldMap, SurfaceSeenAgainWithinTheToleranceStaysAsMapped) {
+  // The second view sees the first one's wall again with +-1 cm of noise on its left half (x < 2)
+  // and 0.5 m farther on its right half. Settled, the left half does not touch the mapped wall.
+  const Eigen::Vector3d sensor(2.0, 2.0, 0.5), shift(0.03, 0.02, 0.0);
+  auto first = viewPolyhedron(
+      sensor, 11, [](int, int) { return 1.0; }, [](int, int) { return FaceType::kObstacle; });
+  auto second = viewPolyhedron(
+      sensor + shift, 11,
+      [](int i, int j) { return i <= 5 ? 1.0 + 0.005 * ((i * 7 + j * 3) % 5 - 2) : 1.5; },
+      [](int, int) { return FaceType::kObstacle; });
+  // Map vertices on the wall's left part (away from the second view's sides, which stick out of
+  // the first one's by 2 cm in +y) that are not on the first view's plane (z = 1.5).
+  auto movedOnTheLeft = [](const WorldMap& map) {
+    int moved = 0;
+    const Polyhedron surface = map.surface();
+    for (const Eigen::Vector3d& v : surface.vertices) {
+      if (v.x() < 1.85 && std::abs(v.y() - 2.0) < 0.4 && v.z() > 1.4 &&
+          std::abs(v.z() - 1.5) > 1e-9) {
+        ++moved;
+      }
+    }
+    return moved;
+  };
+  for (double settle_depth : {0.02, 0.0}) {
+    WorldMapConfig config = changeTestConfig();
+    config.settle_depth = settle_depth;
+    WorldMap map(config);
+    ASSERT_TRUE(map.integrate(first, sensorAt(sensor)).ok);
+    const IntegrationReport report = map.integrate(second, sensorAt(sensor + shift));
+    ASSERT_TRUE(report.ok) << report.status;
+    EXPECT_EQ(report.blocks_changed, 1);
+    expectValidBlocks(map);
+    if (settle_depth > 0.0) {
+      EXPECT_EQ(movedOnTheLeft(map), 0);
+    } else {
+      EXPECT_GT(movedOnTheLeft(map), 0) << "unsettled, the noise is unioned into the wall";
+    }
+  }
+}
+
 TEST(WorldMap, RejectedScanLeavesTheMapByteIdentical) {
   WorldMap map(testing::unionEverythingConfig(1.0));
   ASSERT_TRUE(

@@ -58,8 +58,15 @@ struct WorldMapConfig {
   // Metres: a block is updated only where the scan extends its free space by more than this. Scans
   // reduced to ~1300 faces deviate from the true surface by centimetres, and the union of many of
   // them would grow by the envelope of those deviations with every frame; below this tolerance a
-  // scan says nothing new. 0: every scan is unioned wherever it reaches.
+  // scan says nothing new, unless it observes a surface within it of a frontier of the map. 0:
+  // every scan is unioned wherever it reaches.
   double change_tolerance = 0.05;
+  // Metres: a scan vertex whose ray leaves the map's free space within change_tolerance of it (the
+  // scan agrees with the map there) is moved to this depth inside the map before the union. Two
+  // observations of one surface otherwise cross each other everywhere, and the union cuts a web of
+  // slivers into both. An observed vertex (on an obstacle face of the scan) settles only onto an
+  // obstacle face of the map, so a frontier is never kept where the scan sees a surface. 0: off.
+  double settle_depth = 0.02;
   // Square metres: ... and only where the scan surface beyond change_tolerance covers at least this
   // much of the block (thin spikes of flickering missing data and noise tails stay out).
   double min_change_area = 0.02;
@@ -99,6 +106,7 @@ struct IntegrationReport {
   int frozen_regions = 0;           // places the re-simplification left alone to keep blocks valid
   int exact_operations = 0;         // booleans redone with exact constructions
   int rounding_repairs = 0;         // of them, rounded results whose crossings were pushed apart
+  double settle_ms = 0.0;           // moving the scan's vertices that agree with the map into it
   double clip_ms = 0.0;             // scan pieces per block
   double union_ms = 0.0;            // corefinement unions
   double simplify_ms = 0.0;         // re-simplification
@@ -106,7 +114,9 @@ struct IntegrationReport {
   // The rest of the wall time: face-type resolution, mesh copies and conversions, storing the
   // changed blocks (grows with the blocks touched).
   double other_ms = 0.0;
-  double total_ms() const { return clip_ms + union_ms + simplify_ms + validate_ms + other_ms; }
+  double total_ms() const {
+    return settle_ms + clip_ms + union_ms + simplify_ms + validate_ms + other_ms;
+  }
 };
 
 struct MapStats {
@@ -163,6 +173,8 @@ class WorldMap {
  private:
   struct BlockIndex;  // AABB tree and inside test of a block, built when first needed
   const BlockIndex& indexOf(const BlockKey& key) const;
+  // The scan with the vertices that agree with the map moved settle_depth inside it (world frame).
+  Polyhedron settleIntoMap(const Polyhedron& scan_world, const Eigen::Vector3d& sensor_world) const;
 
   WorldMapConfig config_;
   std::map<BlockKey, SurfaceMesh> blocks_;
