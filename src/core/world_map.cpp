@@ -67,6 +67,13 @@ struct TypeVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   }
 };
 
+// The block holding the point (x, y, z), metres.
+BlockKey blockKeyOf(double x, double y, double z, double size) {
+  return BlockKey{static_cast<int32_t>(std::floor(x / size)),
+                  static_cast<int32_t>(std::floor(y / size)),
+                  static_cast<int32_t>(std::floor(z / size))};
+}
+
 Kernel::Iso_cuboid_3 cubeOf(const BlockKey& key, double size) {
   return Kernel::Iso_cuboid_3(key.x * size, key.y * size, key.z * size, (key.x + 1) * size,
                               (key.y + 1) * size, (key.z + 1) * size);
@@ -361,13 +368,9 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
     freeze(first_defect->regions, 1e-9, &frozen);
     round = 1;
   }
-  StageClock clock;
   for (; round < kSimplificationRounds; ++round) {
-    SurfaceMesh simplified = valid;
-    simplifyBlockMesh(cube, tolerance, frozen, &simplified);
-    times->simplify_ms += clock.lapMs();
-    const Defect defect = findDefectReorienting(&simplified);
-    times->validate_ms += clock.lapMs();
+    SurfaceMesh simplified;
+    const Defect defect = simplifyAndCheck(valid, cube, tolerance, frozen, times, &simplified);
     if (defect.reason.empty()) {
       times->frozen_regions += static_cast<int>(frozen.size());
       return simplified;
@@ -462,19 +465,24 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
   }
 }
 
+// Per vertex of `scan`: 1 if it is a corner of a face of `type`.
+std::vector<uint8_t> verticesOnType(const Polyhedron& scan, FaceType type) {
+  std::vector<uint8_t> on(scan.vertices.size(), 0);
+  for (int f = 0; f < scan.faceCount(); ++f) {
+    if (scan.face_types[f] != type) continue;
+    for (int corner : scan.faces[f]) on[corner] = 1;
+  }
+  return on;
+}
+
 // The scan shrunk towards its sensor: every vertex by `erosion` metres, and the vertices of the far
 // frontier (those on frontier-far faces and on no obstacle face) by `far_erosion` more; never past
 // the sensor.
 Polyhedron erode(const Polyhedron& scan, const Eigen::Vector3d& sensor, double erosion,
                  double far_erosion) {
   if (erosion <= 0.0 && far_erosion <= 0.0) return scan;
-  std::vector<uint8_t> far(scan.vertices.size(), 0), observed(scan.vertices.size(), 0);
-  for (int f = 0; f < scan.faceCount(); ++f) {
-    for (int corner : scan.faces[f]) {
-      if (scan.face_types[f] == FaceType::kFrontierFar) far[corner] = 1;
-      if (scan.face_types[f] == FaceType::kObstacle) observed[corner] = 1;
-    }
-  }
+  const std::vector<uint8_t> far = verticesOnType(scan, FaceType::kFrontierFar),
+                             observed = verticesOnType(scan, FaceType::kObstacle);
   Polyhedron eroded = scan;
   for (size_t i = 0; i < eroded.vertices.size(); ++i) {
     Eigen::Vector3d& v = eroded.vertices[i];
@@ -542,10 +550,7 @@ std::map<BlockKey, std::vector<SurfaceSample>> surfaceSamples(const SurfaceMesh&
   double area = 0.0;
   bool observed = false;
   auto add = [&](const Kernel::Point_3& p) {
-    const BlockKey key{static_cast<int32_t>(std::floor(p.x() / block_size)),
-                       static_cast<int32_t>(std::floor(p.y() / block_size)),
-                       static_cast<int32_t>(std::floor(p.z() / block_size))};
-    bins[key].push_back(SurfaceSample{p, area, observed});
+    bins[blockKeyOf(p.x(), p.y(), p.z(), block_size)].push_back(SurfaceSample{p, area, observed});
   };
   for (Face f : scan.faces()) {
     observed = faceTypeOf(scan, f) == FaceType::kObstacle;
@@ -616,17 +621,9 @@ Polyhedron WorldMap::settleIntoMap(const Polyhedron& scan_world,
                                    const Eigen::Vector3d& sensor_world) const {
   const double reach = config_.change_tolerance, depth = config_.settle_depth;
   if (blocks_.empty() || !(depth > 0.0) || !(reach > 0.0)) return scan_world;
-  std::vector<uint8_t> observed(scan_world.vertices.size(), 0);
-  for (int f = 0; f < scan_world.faceCount(); ++f) {
-    if (scan_world.face_types[f] != FaceType::kObstacle) continue;
-    for (int corner : scan_world.faces[f]) observed[corner] = 1;
-  }
+  const std::vector<uint8_t> observed = verticesOnType(scan_world, FaceType::kObstacle);
   const double size = config_.block_size;
-  auto keyOf = [size](const Eigen::Vector3d& p) {
-    return BlockKey{static_cast<int32_t>(std::floor(p.x() / size)),
-                    static_cast<int32_t>(std::floor(p.y() / size)),
-                    static_cast<int32_t>(std::floor(p.z() / size))};
-  };
+  auto keyOf = [size](const Eigen::Vector3d& p) { return blockKeyOf(p.x(), p.y(), p.z(), size); };
   using Hit = ScanTree::Intersection_and_primitive_id<Kernel::Segment_3>::Type;
   std::vector<Hit> hits;
   Polyhedron settled = scan_world;

@@ -8,17 +8,20 @@
 // kBlockBoundary. A scan touches only the blocks it reaches, so the cost of integrating it depends
 // on what it touches, not on the size of the map.
 //
-// integrate(scan) for every block the scan reaches: intersects the scan with the block's cube,
-// unions the piece into the block with PMP::corefine_and_compute_union (types carried by a
-// corefinement visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of
-// the two operands coincide, obstacle beats frontier, and free space through a wall beats both),
-// checks the result (closed, manifold, no degenerate face, free of self-intersections, bounding a
-// volume, with small inside-out pieces turned the right way out again; on failure the operation is
-// redone with exact constructions and rounded, vertices that rounding put on the wrong side of a
-// nearly coplanar face pushed back to the exact side; failing that, redone with the scan shrunk a
-// little), and re-simplifies it by edge collapse (block_simplification.h). All blocks
-// change together or none does: a scan that fails anywhere leaves the map exactly as it was and is
-// reported with the reason.
+// integrate(scan) first settles the scan's vertices that agree with the map into it
+// (WorldMapConfig::settle_depth), then, for every block the scan reaches and says something new
+// about: intersects the scan with the block's cube, unions the piece into the block with
+// PMP::corefine_and_compute_union (types carried by a corefinement visitor: sub-faces inherit their
+// parent's type, copies keep theirs; where faces of the two operands coincide, obstacle beats
+// frontier, and free space through a wall beats both), re-simplifies it by edge collapse
+// (block_simplification.h) and checks the result (closed, manifold, no degenerate face, free of
+// self-intersections, bounding a volume, with small inside-out pieces turned the right way out
+// again). When the check fails, the unsimplified union is checked too: if it is broken, the
+// operation is redone with exact constructions and rounded, vertices that rounding put on the wrong
+// side of a nearly coplanar face pushed back to the exact side (failing that, redone with the scan
+// shrunk a little); if it is valid, the simplification is redone with the broken places frozen. All
+// blocks change together or none does: a scan that fails anywhere leaves the map exactly as it was
+// and is reported with the reason.
 #pragma once
 
 #include <cstdint>
