@@ -17,6 +17,7 @@
 #include <CGAL/Side_of_triangle_mesh.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdio>
 #include <exception>
@@ -123,6 +124,58 @@ To convertMesh(const From& from) {
     to_types[g] = from_types.second ? from_types.first[f] : 0;
   }
   return to;
+}
+
+// `mesh` rebuilt in an order that depends only on its geometry: vertices sorted by their
+// coordinates, faces (each from its lowest vertex, orientation kept) by their vertices. A
+// corefinement numbers its output in the order it meets the intersections, which follows heap
+// addresses; the re-simplification breaks ties by index; so without this the same scans give maps
+// that differ from process to process.
+SurfaceMesh canonicalMesh(const SurfaceMesh& mesh) {
+  std::vector<Vertex> order(mesh.vertices().begin(), mesh.vertices().end());
+  std::sort(order.begin(), order.end(), [&mesh](Vertex a, Vertex b) {
+    const auto &p = mesh.point(a), &q = mesh.point(b);
+    if (p.x() != q.x()) return p.x() < q.x();
+    if (p.y() != q.y()) return p.y() < q.y();
+    if (p.z() != q.z()) return p.z() < q.z();
+    return a < b;  // coincident vertices (a degenerate mesh, rejected later anyway)
+  });
+  std::vector<uint32_t> number(mesh.number_of_vertices() + mesh.number_of_removed_vertices());
+  for (size_t k = 0; k < order.size(); ++k) number[order[k].idx()] = static_cast<uint32_t>(k);
+  struct Triangle {
+    std::array<uint32_t, 3> corners;
+    uint8_t type;
+  };
+  std::vector<Triangle> triangles;
+  triangles.reserve(mesh.number_of_faces());
+  const auto types = mesh.property_map<Face, uint8_t>(kFaceTypePropertyName);
+  for (Face f : mesh.faces()) {
+    Triangle t{{0, 0, 0}, types.second ? types.first[f] : uint8_t(0)};
+    int i = 0;
+    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (i < 3) t.corners[i] = number[v.idx()];
+      ++i;
+    }
+    if (i != 3) throw Rejected("the result has a face that is not a triangle");
+    std::rotate(t.corners.begin(), std::min_element(t.corners.begin(), t.corners.end()),
+                t.corners.end());
+    triangles.push_back(t);
+  }
+  std::sort(triangles.begin(), triangles.end(),
+            [](const Triangle& a, const Triangle& b) { return a.corners < b.corners; });
+  SurfaceMesh canonical;
+  canonical.reserve(static_cast<SurfaceMesh::size_type>(order.size()),
+                    static_cast<SurfaceMesh::size_type>(mesh.number_of_edges()),
+                    static_cast<SurfaceMesh::size_type>(triangles.size()));
+  for (Vertex v : order) canonical.add_vertex(mesh.point(v));
+  auto canonical_types = typesOf(canonical);
+  for (const Triangle& t : triangles) {
+    const Face f =
+        canonical.add_face(Vertex(t.corners[0]), Vertex(t.corners[1]), Vertex(t.corners[2]));
+    if (f == SurfaceMesh::null_face()) throw Rejected("the result is not a manifold mesh");
+    canonical_types[f] = t.type;
+  }
+  return canonical;
 }
 
 // Snaps the vertices of block walls exactly onto the wall planes (rounded intersection points may
@@ -396,6 +449,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
   try {
     SurfaceMesh a = a_in, b = b_in, out;
     const bool ok = corefine(op, a, b, out);
+    if (ok) out = canonicalMesh(out);
     times->boolean_ms += clock.lapMs();
     if (ok) {
       snapWalls(key, block_size, &out);
@@ -454,6 +508,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     times->validate_ms += clock.lapMs();
     if (!defect.reason.empty())
       throw Rejected(reason + "; rounding the exact result: " + defect.reason);
+    rounded = canonicalMesh(rounded);
     resolveCoincidentTypes(a_in, b_in, rankOf(op), &rounded);
     return simplifyValidBlock(rounded, cube, tolerance, times);
   } catch (const Rejected& rejection) {

@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../common/box_polyhedron.h"
 #include "../common/synthetic_depth.h"
@@ -456,6 +457,40 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   EXPECT_GE(keyframes, 12);
   expectValidBlocks(pipeline.map());
   EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
+}
+
+// The map of the first `frames` shipped frames, built as build_map builds it, saved to `path`.
+void saveTumMap(int frames, const std::string& path) {
+  const TumSequence sequence = readTumSequence(PE_TUM_DIR);
+  ScanOptions build_map_defaults;
+  build_map_defaults.finishForMap();
+  MappingPipeline pipeline(build_map_defaults.config, WorldMap());
+  for (int i = 0; i < frames; ++i) {
+    const TumFrame& frame = sequence.frames[i];
+    DepthImage depth;
+    const FrameReport report = pipeline.process(
+        [&]() -> const DepthImage& { return depth = readTumDepthPng(frame.depth_path); },
+        PinholeIntrinsics(), frame.T_world_camera);
+    ASSERT_TRUE(report.ok) << "frame " << i << ": " << report.status;
+  }
+  saveMap(path, pipeline.map());
+}
+
+// The same scans give the same map, byte for byte, wherever the allocator puts things: the
+// corefinement numbers its output by heap addresses, and a map that changed with them would differ
+// between build_map, the nodelet and a rerun.
+TEST(WorldMapTum, SameScansGiveTheSameMapWhateverTheHeap) {
+  const std::string first = tempPath("heap_first.ply"), second = tempPath("heap_second.ply");
+  saveTumMap(60, first);
+  // Perturb the heap: blocks of many sizes held while the second map is built.
+  std::vector<std::vector<char>> held;
+  for (int i = 0; i < 5000; ++i) held.emplace_back(static_cast<size_t>(16 + (i * 7919) % 4096));
+  saveTumMap(60, second);
+  const std::string bytes = fileBytes(first);
+  EXPECT_FALSE(bytes.empty());
+  EXPECT_TRUE(bytes == fileBytes(second)) << "two builds of one map differ";
+  std::remove(first.c_str());
+  std::remove(second.c_str());
 }
 
 }  // namespace
