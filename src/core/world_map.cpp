@@ -130,7 +130,8 @@ To convertMesh(const From& from) {
 // coordinates, faces (each from its lowest vertex, orientation kept) by their vertices. A
 // corefinement numbers its output in the order it meets the intersections, which follows heap
 // addresses; the re-simplification breaks ties by index; so without this the same scans give maps
-// that differ from process to process.
+// that differ from process to process. (A rarer dependence stays inside the corefinement: on some
+// memory layouts it triangulates identical operands differently.)
 SurfaceMesh canonicalMesh(const SurfaceMesh& mesh) {
   std::vector<Vertex> order(mesh.vertices().begin(), mesh.vertices().end());
   std::sort(order.begin(), order.end(), [&mesh](Vertex a, Vertex b) {

@@ -476,10 +476,12 @@ void saveTumMap(int frames, const std::string& path) {
   saveMap(path, pipeline.map());
 }
 
-// The same scans give the same map, byte for byte, wherever the allocator puts things: the
-// corefinement numbers its output by heap addresses, and a map that changed with them would differ
-// between build_map, the nodelet and a rerun.
-TEST(WorldMapTum, SameScansGiveTheSameMapWhateverTheHeap) {
+// The same scans give the same map, byte for byte, on a differently filled heap: the corefinement
+// numbers its output by heap addresses, and without renumbering each union's result by its geometry
+// two builds of one map differ (this test fails then). Not a proof for every layout: CGAL's
+// corefinement itself orders some work by box addresses, and on some layouts it triangulates a
+// union differently (the 200-frame map comes in two versions, 10,150 and 10,158 faces).
+TEST(WorldMapTum, SameScansGiveTheSameMapOnAPerturbedHeap) {
   const std::string first = tempPath("heap_first.ply"), second = tempPath("heap_second.ply");
   saveTumMap(60, first);
   // Perturb the heap: blocks of many sizes held while the second map is built.
