@@ -465,7 +465,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
         SurfaceMesh simplified;
         const Defect first = simplifyAndCheck(out, cube, tolerance, {}, times, &simplified);
         if (first.reason.empty()) return simplified;
-        clock.lapMs();
+        clock.lapMs();  // simplifyAndCheck booked its own time
         reason = findDefect(out).reason;
         times->validate_ms += clock.lapMs();
         if (reason.empty()) return simplifyValidBlock(out, cube, tolerance, times, &first);

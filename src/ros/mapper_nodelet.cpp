@@ -176,8 +176,7 @@ class MapperNodelet : public nodelet::Nodelet {
     stats.keyframe = report.integration.keyframe;
     stats.union_status = report.status;
     stats.scan_ms = report.scan_times.total();
-    stats.union_ms =
-        report.integration.settle_ms + report.integration.clip_ms + report.integration.union_ms;
+    stats.union_ms = report.integration.unionStageMs();
     stats.simplify_ms = report.integration.simplify_ms;
     stats.validate_ms = report.integration.validate_ms;
     stats.other_ms = report.integration.other_ms;

@@ -160,7 +160,7 @@ int run(const Arguments& args) {
       }
       if (frame_report.scanned) {  // the medians are over the new views
         scan_ms.push_back(frame_report.scan_times.total());
-        union_ms.push_back(report.settle_ms + report.clip_ms + report.union_ms);
+        union_ms.push_back(report.unionStageMs());
         simplify_ms.push_back(report.simplify_ms);
       }
       failed += frame_report.ok ? 0 : 1;
@@ -168,7 +168,7 @@ int run(const Arguments& args) {
           .field("scan_faces", frame_report.scan_faces)
           .field("settle_ms", report.settle_ms)
           .field("clip_ms", report.clip_ms)
-          .field("union_ms", report.settle_ms + report.clip_ms + report.union_ms)
+          .field("union_ms", report.unionStageMs())
           .field("simplify_ms", report.simplify_ms)
           .field("validate_ms", report.validate_ms)
           .field("other_ms", report.other_ms)
@@ -189,8 +189,7 @@ int run(const Arguments& args) {
       char detail[96];
       if (frame_report.scanned) {
         std::snprintf(detail, sizeof(detail), "| map %d faces | union %.0f ms%s", size.faces,
-                      report.settle_ms + report.clip_ms + report.union_ms,
-                      frame_report.ok ? "" : " | FAILED");
+                      report.unionStageMs(), frame_report.ok ? "" : " | FAILED");
       } else {
         std::snprintf(detail, sizeof(detail), "| %s", frame_report.ok ? "known view" : "FAILED");
       }

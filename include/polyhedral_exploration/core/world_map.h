@@ -120,6 +120,8 @@ struct IntegrationReport {
   double total_ms() const {
     return settle_ms + clip_ms + union_ms + simplify_ms + validate_ms + other_ms;
   }
+  // Settling, clipping and unions together: the `union_ms` of build_map's stats and ScanStats.
+  double unionStageMs() const { return settle_ms + clip_ms + union_ms; }
 };
 
 struct MapStats {
