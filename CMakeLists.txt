@@ -126,6 +126,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_io.cpp
     test/core/test_tum_frames.cpp
     test/core/test_rounding_repair.cpp
+    test/core/test_block_simplification.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
   )
@@ -133,8 +134,9 @@ if(CATKIN_ENABLE_TESTING)
   target_compile_definitions(test_core PRIVATE
     PE_TUM_DIR="${PE_TUM_DIR}"
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
-    PE_PLAN_PATH="$<TARGET_FILE:plan_path>")
-  add_dependencies(test_core scan_to_polyhedron plan_path)
+    PE_PLAN_PATH="$<TARGET_FILE:plan_path>"
+    PE_BUILD_MAP="$<TARGET_FILE:build_map>")
+  add_dependencies(test_core scan_to_polyhedron plan_path build_map)
 
   # ROS: the pipeline on the shipped frames (tum_to_bag, lockstep playback) and bad input; the
   # launch files.

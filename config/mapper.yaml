@@ -24,11 +24,13 @@ flat_block_tolerance: 0.005   # metres: flat blocks of up to 16x16 pixels first 
 block_size: 4.0               # metres, edge of the cubic blocks
 simplify_tolerance: 0.01      # metres, re-simplification bound near obstacles
 frontier_simplify_tolerance: 0.05  # metres, ... of frontier and block-wall faces
+boundary_simplify_tolerance: 0.02  # metres, ... of type boundaries beside obstacles
 scan_erosion: 0.0             # metres: each scan shrunk towards its sensor
 far_frontier_erosion: 0.3     # metres: the far frontier pulled in by this much more
 change_tolerance: 0.05        # metres: a block is updated only where a scan extends it by more
 settle_depth: 0.02            # metres: scan vertices within change_tolerance of the map moved this deep into it
 min_change_area: 0.02         # square metres: ... over at least this area
+min_region_area: 0.02         # square metres: smaller type regions inside one other region take its type
 keyframe_distance: 0.1        # metres: a scan is unioned only this far ...
 keyframe_angle: 10.0          # degrees: ... or this much turned from every earlier view
 union_retries: 5              # retries of a failed union with a perturbed scan

@@ -8,12 +8,15 @@
 #include <cmath>
 #include <vector>
 
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
 #include "polyhedral_exploration/core/vertex_quadric.h"
 
 namespace polyhedral_exploration {
 namespace {
 
 namespace SMS = CGAL::Surface_mesh_simplification;
+namespace PMP = CGAL::Polygon_mesh_processing;
 template <class Point>
 Eigen::Vector3f toVector(const Point& p) {
   return Eigen::Vector3f(static_cast<float>(CGAL::to_double(p.x())),
@@ -82,8 +85,8 @@ struct Constraints {
 
   // May `removed` move onto `kept` along edge h (from kept to removed or back)? Walls: only within
   // its planes. Region boundaries: by at most the tolerance, or along their own curve where it runs
-  // straight (within the tolerance of the line from `kept` to the curve's next vertex: a corner of
-  // the curve stays, or the region it bounds would shrink).
+  // straight (within the tolerance, or the boundary tolerance if larger, of the line from `kept` to
+  // the curve's next vertex: a corner of the curve stays, or the region it bounds would shrink).
   bool mayCollapse(Vertex removed, Vertex kept, Halfedge h) const {
     if ((wallMask(removed) & ~wallMask(kept)) != 0) return false;
     const int boundary_edges = typeBoundaryEdges(removed);
@@ -101,7 +104,9 @@ struct Constraints {
     if (next == kept) return false;
     const auto line = typename CGAL::Kernel_traits<typename Mesh::Point>::Kernel::Line_3(
         mesh->point(kept), mesh->point(next));
-    return CGAL::to_double(CGAL::squared_distance(mesh->point(removed), line)) <= limit * limit;
+    const double curve_limit = std::max(limit, tolerance.boundary_m);
+    return CGAL::to_double(CGAL::squared_distance(mesh->point(removed), line)) <=
+           curve_limit * curve_limit;
   }
 };
 
@@ -312,6 +317,91 @@ struct MergeQuadrics : SMS::Edge_collapse_visitor_base<Mesh> {
   }
 };
 
+// Faces of one region class (obstacle, frontier, block wall) connected through edges.
+struct TypeRegion {
+  std::vector<SurfaceMesh::Face_index> faces;
+  double area_m2 = 0.0;
+  int neighbour_classes = 0;  // bit k: borders a face of region class k
+  // Per face type: the length of the region's border it shares with faces of that type.
+  std::array<double, kFaceTypeCount> border_by_type{};
+};
+
+}  // namespace
+
+int absorbSmallRegions(double min_area_m2, SurfaceMesh* mesh) {
+  if (!(min_area_m2 > 0.0)) return 0;
+  using Face = SurfaceMesh::Face_index;
+  FaceTypeMap types = faceTypeMap(*mesh);
+  auto classOf = [&](Face f) { return Constraints<SurfaceMesh>::regionOf(types[f]); };
+  int absorbed = 0;
+  for (int round = 0; round < 4; ++round) {
+    std::vector<int> region_of(mesh->number_of_faces() + mesh->number_of_removed_faces(), -1);
+    std::vector<TypeRegion> regions;
+    std::vector<Face> stack;
+    for (Face seed : mesh->faces()) {
+      if (region_of[seed.idx()] >= 0) continue;
+      const int id = static_cast<int>(regions.size());
+      regions.emplace_back();
+      TypeRegion& region = regions.back();
+      region_of[seed.idx()] = id;
+      stack.assign(1, seed);
+      while (!stack.empty()) {
+        const Face f = stack.back();
+        stack.pop_back();
+        region.faces.push_back(f);
+        region.area_m2 += PMP::face_area(f, *mesh);
+        for (auto h : CGAL::halfedges_around_face(mesh->halfedge(f), *mesh)) {
+          const Face g = mesh->face(mesh->opposite(h));
+          if (g == SurfaceMesh::null_face()) continue;
+          if (classOf(g) != classOf(f)) {
+            region.neighbour_classes |= 1 << classOf(g);
+            region.border_by_type[types[g]] += std::sqrt(CGAL::to_double(CGAL::squared_distance(
+                mesh->point(mesh->source(h)), mesh->point(mesh->target(h)))));
+          } else if (region_of[g.idx()] < 0) {
+            region_of[g.idx()] = id;
+            stack.push_back(g);
+          }
+        }
+      }
+    }
+    std::vector<int> order(regions.size());
+    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+    std::sort(order.begin(), order.end(),
+              [&](int a, int b) { return regions[a].area_m2 < regions[b].area_m2; });
+    std::vector<char> changed(regions.size(), 0);
+    int absorbed_now = 0;
+    for (int id : order) {
+      TypeRegion& region = regions[id];
+      if (region.area_m2 >= min_area_m2) break;
+      const int own = classOf(region.faces.front());
+      const int wall = 1 << 2;
+      if (own == 2 || region.neighbour_classes == 0 || (region.neighbour_classes & wall) ||
+          (region.neighbour_classes & (region.neighbour_classes - 1)))
+        continue;  // a wall, or next to a wall, or between two other regions
+      bool next_to_changed = false;
+      for (Face f : region.faces) {
+        for (auto h : CGAL::halfedges_around_face(mesh->halfedge(f), *mesh)) {
+          const Face g = mesh->face(mesh->opposite(h));
+          if (g != SurfaceMesh::null_face() && changed[region_of[g.idx()]]) next_to_changed = true;
+        }
+      }
+      if (next_to_changed) continue;  // its neighbour changed this round: decide next round
+      int new_type = 0;
+      for (int t = 1; t < kFaceTypeCount; ++t) {
+        if (region.border_by_type[t] > region.border_by_type[new_type]) new_type = t;
+      }
+      for (Face f : region.faces) types[f] = static_cast<uint8_t>(new_type);
+      changed[id] = 1;
+      ++absorbed_now;
+    }
+    absorbed += absorbed_now;
+    if (absorbed_now == 0) break;
+  }
+  return absorbed;
+}
+
+namespace {
+
 template <class Point>
 Eigen::Vector3d toVector3d(const Point& p) {
   return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
@@ -324,6 +414,7 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
                       const std::vector<CGAL::Bbox_3>& frozen, Mesh* mesh) {
   if (tolerance.off()) return 0;
   mesh->collect_garbage();
+  absorbSmallRegions(tolerance.min_region_m2, mesh);
   using Vertex = typename Mesh::Vertex_index;
   using QuadricMap = typename Mesh::template Property_map<Vertex, VertexQuadric>;
   QuadricMap quadrics = mesh->template add_property_map<Vertex, VertexQuadric>("v:quadric").first;

@@ -569,6 +569,10 @@ void WorldMapConfig::validate() const {
   if (!(change_tolerance >= 0.0))
     throw std::invalid_argument("change_tolerance must be >= 0 metres");
   if (!(settle_depth >= 0.0)) throw std::invalid_argument("settle_depth must be >= 0 metres");
+  if (!(boundary_simplify_tolerance >= 0.0))
+    throw std::invalid_argument("boundary_simplify_tolerance must be >= 0 metres");
+  if (!(min_region_area >= 0.0))
+    throw std::invalid_argument("min_region_area must be >= 0 square metres");
   if (!(min_change_area >= 0.0)) throw std::invalid_argument("min_change_area must be >= 0 m^2");
   if (union_retries < 0) throw std::invalid_argument("union_retries must be >= 0");
   if (!(keyframe_distance >= 0.0) || !(keyframe_angle >= 0.0)) {
@@ -819,8 +823,9 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           }
           // Union the scan's share of the block, retrying with a perturbed scan if it fails.
           SurfaceMesh merged;
-          const SimplifyTolerance tolerance{config_.simplify_tolerance,
-                                            config_.frontier_simplify_tolerance};
+          const SimplifyTolerance tolerance{
+              config_.simplify_tolerance, config_.frontier_simplify_tolerance,
+              config_.boundary_simplify_tolerance, config_.min_region_area};
           for (int attempt = 0;; ++attempt) {
             try {
               SurfaceMesh piece;

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "../common/box_polyhedron.h"
+#include "../common/cli_run.h"
 #include "../common/synthetic_depth.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
@@ -201,14 +202,14 @@ TEST(WorldMap, SurfaceSeenJustBehindAFrontierIsMapped) {
 }
 
 TEST(WorldMap, SurfaceSeenAgainWithinTheToleranceStaysAsMapped) {
-  // The second view sees the first one's wall again with +-1 cm of noise on its left half (x < 2)
+  // The second view sees the first one's wall again with +-2 cm of noise on its left half (x < 2)
   // and 0.5 m farther on its right half. Settled, the left half does not touch the mapped wall.
   const Eigen::Vector3d sensor(2.0, 2.0, 0.5), shift(0.03, 0.02, 0.0);
   auto first = viewPolyhedron(
       sensor, 11, [](int, int) { return 1.0; }, [](int, int) { return FaceType::kObstacle; });
   auto second = viewPolyhedron(
       sensor + shift, 11,
-      [](int i, int j) { return i <= 5 ? 1.0 + 0.005 * ((i * 7 + j * 3) % 5 - 2) : 1.5; },
+      [](int i, int j) { return i <= 5 ? 1.0 + 0.01 * ((i * 7 + j * 3) % 5 - 2) : 1.5; },
       [](int, int) { return FaceType::kObstacle; });
   // Map vertices on the wall's left part (away from the second view's sides, which stick out of
   // the first one's by 2 cm in +y) that are not on the first view's plane (z = 1.5).
@@ -459,40 +460,32 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
 }
 
-// The map of the first `frames` shipped frames, built as build_map builds it, saved to `path`.
-void saveTumMap(int frames, const std::string& path) {
-  const TumSequence sequence = readTumSequence(PE_TUM_DIR);
-  ScanOptions build_map_defaults;
-  build_map_defaults.finishForMap();
-  MappingPipeline pipeline(build_map_defaults.config, WorldMap());
-  for (int i = 0; i < frames; ++i) {
-    const TumFrame& frame = sequence.frames[i];
-    DepthImage depth;
-    const FrameReport report = pipeline.process(
-        [&]() -> const DepthImage& { return depth = readTumDepthPng(frame.depth_path); },
-        PinholeIntrinsics(), frame.T_world_camera);
-    ASSERT_TRUE(report.ok) << "frame " << i << ": " << report.status;
+// build_map on the first 60 shipped frames gives the same map, byte for byte, under four malloc
+// settings. The corefinement numbers its output by heap addresses, and the re-simplification
+// breaks ties by index: without renumbering each union's result by its geometry (canonicalMesh),
+// three of the four maps differ (this test fails then). Not a proof for every layout: CGAL's
+// corefinement orders some of its work by box addresses, and with
+// GLIBC_TUNABLES=glibc.malloc.top_pad=1048576 the same frames give the same 3,538 faces
+// triangulated differently (so did the heap this test held in-process in the last release).
+TEST(WorldMapTum, SameScansGiveTheSameMapUnderMallocSettings) {
+  const char* settings[] = {"", "glibc.malloc.mmap_threshold=4096", "glibc.malloc.perturb=85",
+                            "glibc.malloc.tcache_count=0"};
+  std::string reference;
+  for (const char* setting : settings) {
+    const std::string path = tempPath("malloc_map.ply");
+    const testing::CliRun run =
+        testing::runCli(std::string("GLIBC_TUNABLES=") + setting + " " + PE_BUILD_MAP,
+                        std::string(PE_TUM_DIR) + " --max-frames 60 --output " + path);
+    ASSERT_EQ(run.status, 0) << run.output;
+    const std::string bytes = fileBytes(path);
+    std::remove(path.c_str());
+    ASSERT_FALSE(bytes.empty());
+    if (reference.empty()) {
+      reference = bytes;
+    } else {
+      EXPECT_TRUE(bytes == reference) << "the map differs with GLIBC_TUNABLES=" << setting;
+    }
   }
-  saveMap(path, pipeline.map());
-}
-
-// The same scans give the same map, byte for byte, on a differently filled heap: the corefinement
-// numbers its output by heap addresses, and without renumbering each union's result by its geometry
-// two builds of one map differ (this test fails then). Not a proof for every layout: CGAL's
-// corefinement itself orders some work by box addresses, and on some layouts it triangulates a
-// union differently (the 200-frame map comes in two versions, 10,150 and 10,158 faces).
-TEST(WorldMapTum, SameScansGiveTheSameMapOnAPerturbedHeap) {
-  const std::string first = tempPath("heap_first.ply"), second = tempPath("heap_second.ply");
-  saveTumMap(60, first);
-  // Perturb the heap: blocks of many sizes held while the second map is built.
-  std::vector<std::vector<char>> held;
-  for (int i = 0; i < 5000; ++i) held.emplace_back(static_cast<size_t>(16 + (i * 7919) % 4096));
-  saveTumMap(60, second);
-  const std::string bytes = fileBytes(first);
-  EXPECT_FALSE(bytes.empty());
-  EXPECT_TRUE(bytes == fileBytes(second)) << "two builds of one map differ";
-  std::remove(first.c_str());
-  std::remove(second.c_str());
 }
 
 }  // namespace

@@ -7,8 +7,14 @@
 // the faces it stands for. A vertex may only collapse onto a neighbour that lies on every block
 // wall plane it lies on (walls stay exactly on their planes and simplify within them), and a vertex
 // on a boundary between regions (obstacle | frontier | block wall; the kinds of frontier may trade)
-// only onto the next vertex along its boundary curve or onto a neighbour within the tolerance, so
-// the regions keep their boundaries to within the tolerance.
+// only onto the next vertex along its boundary curve (where the curve runs straight within the
+// boundary tolerance) or onto a neighbour within the tolerance, so the regions keep their
+// boundaries to within the boundary tolerance.
+//
+// First, small regions take the type of the region around them (absorbSmallRegions): where views
+// disagree by their noise, the union leaves specks of one view's frontier on another's observed
+// surface and specks of surface in a frontier; each keeps its boundary curve, which no collapse may
+// cross, so the specks would hold most of a block's vertices.
 #pragma once
 
 #include <algorithm>
@@ -28,9 +34,22 @@ namespace polyhedral_exploration {
 struct SimplifyTolerance {
   double obstacle_m = 0.01;
   double frontier_m = 0.05;
+  // Metres: how far a collapse along a type-boundary curve may move the curve (the larger of this
+  // and the tolerance above applies). The surface itself stays within obstacle_m.
+  double boundary_m = 0.0;
+  // Square metres: a region (obstacle, or frontier of any kind) smaller than this that borders only
+  // one other region, and no block wall, takes that region's type first; 0: off.
+  double min_region_m2 = 0.0;
   bool off() const { return obstacle_m <= 0.0 && frontier_m <= 0.0; }
   double largest() const { return std::max(obstacle_m, frontier_m); }
 };
+
+// Gives every region (edge-connected faces of one class: obstacle; frontier, its kinds together)
+// of less than `min_area_m2` that borders faces of only one other class, none of them a block wall,
+// the type of its neighbours (a frontier island: the kind it shares the longest border with). Only
+// types change, never geometry. Repeats (up to four rounds) so that nested islands resolve from the
+// inside out. Returns the number of regions retyped.
+int absorbSmallRegions(double min_area_m2, SurfaceMesh* mesh);
 
 template <class Mesh>
 int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance& tolerance,

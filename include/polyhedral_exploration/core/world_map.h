@@ -46,6 +46,12 @@ struct WorldMapConfig {
   // the unknown, mostly at the frontier distance (metres away), where the far caps of successive
   // views meet in creases that a centimetre bound would keep forever.
   double frontier_simplify_tolerance = 0.05;
+  // Metres; how far the re-simplification may move a type boundary next to an obstacle (where the
+  // observed surface ends and a frontier begins) while straightening it; never less than
+  // simplify_tolerance, and the surface itself stays within that. Such a boundary is the edge of
+  // what a view measured, as uncertain as the Kinect's edges (centimetres); held to a centimetre,
+  // its curves kept most of the map's vertices.
+  double boundary_simplify_tolerance = 0.02;
   // Metres: each scan is shrunk towards its sensor by this much before the union (vertices slide
   // along their rays, so the scan stays star-shaped). Free space that repeated observations agree
   // on is then already in the map, the union leaves it alone, and the map stops growing from sensor
@@ -73,6 +79,12 @@ struct WorldMapConfig {
   // Square metres: ... and only where the scan surface beyond change_tolerance covers at least this
   // much of the block (thin spikes of flickering missing data and noise tails stay out).
   double min_change_area = 0.02;
+  // Square metres: before each re-simplification, a type region smaller than this that borders
+  // only one other region (say a speck of one view's frontier on another's observed surface, or of
+  // surface in a frontier) takes that region's type; geometry does not change. Such specks are the
+  // noise of the views' disagreement, and the boundary curves around them would hold most of the
+  // map's vertices. 0: off.
+  double min_region_area = 0.02;
   // A scan is unioned only from a new view: its sensor at least keyframe_distance (metres) or
   // keyframe_angle (degrees) away from every view unioned so far. Frames from (nearly) the same
   // view add only their noise; unioning them grows the map by slivers along every nearly coincident
