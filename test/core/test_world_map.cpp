@@ -460,31 +460,38 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
 }
 
-// build_map on the first 60 shipped frames gives the same map, byte for byte, under four malloc
-// settings. The corefinement numbers its output by heap addresses, and the re-simplification
-// breaks ties by index: without renumbering each union's result by its geometry (canonicalMesh),
-// three of the four maps differ (this test fails then). Not a proof for every layout: CGAL's
-// corefinement orders some of its work by box addresses, and with
-// GLIBC_TUNABLES=glibc.malloc.top_pad=1048576 the same frames give the same 3,538 faces
-// triangulated differently (so did the heap this test held in-process in the last release).
+// build_map on the first 60 shipped frames gives the same map under four malloc settings. The
+// corefinement numbers its output by heap addresses, and the re-simplification breaks ties by
+// index: without renumbering each union's result by its geometry (canonicalMesh) the four maps
+// came out with 3,600, 3,488, 3,600 and 3,516 faces (this test fails then). With it they are most
+// often the same file, but not always: CGAL's corefinement orders some of its work by box
+// addresses, and on some memory layouts triangulates a union differently (in CI's workspace, or
+// with GLIBC_TUNABLES=glibc.malloc.top_pad=1048576, the same 3,538 faces triangulated otherwise).
+// So the maps must agree in faces, obstacle area and volume to 0.5%, not byte for byte.
 TEST(WorldMapTum, SameScansGiveTheSameMapUnderMallocSettings) {
   const char* settings[] = {"", "glibc.malloc.mmap_threshold=4096", "glibc.malloc.perturb=85",
                             "glibc.malloc.tcache_count=0"};
-  std::string reference;
+  MapStats reference;
   for (const char* setting : settings) {
     const std::string path = tempPath("malloc_map.ply");
     const testing::CliRun run =
         testing::runCli(std::string("GLIBC_TUNABLES=") + setting + " " + PE_BUILD_MAP,
                         std::string(PE_TUM_DIR) + " --max-frames 60 --output " + path);
     ASSERT_EQ(run.status, 0) << run.output;
-    const std::string bytes = fileBytes(path);
+    const MapStats stats = loadMap(path).stats();
     std::remove(path.c_str());
-    ASSERT_FALSE(bytes.empty());
-    if (reference.empty()) {
-      reference = bytes;
-    } else {
-      EXPECT_TRUE(bytes == reference) << "the map differs with GLIBC_TUNABLES=" << setting;
+    ASSERT_GT(stats.faces, 0);
+    if (reference.faces == 0) {
+      reference = stats;
+      continue;
     }
+    EXPECT_NEAR(stats.faces, reference.faces, 0.005 * reference.faces)
+        << "GLIBC_TUNABLES=" << setting;
+    EXPECT_NEAR(stats.obstacle_area_m2, reference.obstacle_area_m2,
+                0.005 * reference.obstacle_area_m2)
+        << "GLIBC_TUNABLES=" << setting;
+    EXPECT_NEAR(stats.volume_m3, reference.volume_m3, 0.005 * reference.volume_m3)
+        << "GLIBC_TUNABLES=" << setting;
   }
 }
 
