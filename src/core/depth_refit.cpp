@@ -5,14 +5,28 @@
 #include <stdexcept>
 #include <vector>
 
+#include <Eigen/Geometry>
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
 namespace polyhedral_exploration {
+namespace {
+
+// |cos| of the angle between the normal of triangle (a, b, c) and the ray from the camera origin to
+// its centroid (camera frame); 1 for a degenerate triangle.
+double incidenceCos(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Eigen::Vector3d& c) {
+  const Eigen::Vector3d normal = (b - a).cross(c - a), ray = a + b + c;
+  const double norms = normal.norm() * ray.norm();
+  return norms > 0.0 ? std::abs(normal.dot(ray)) / norms : 1.0;
+}
+
+}  // namespace
 
 void DepthRefitConfig::validate() const {
   if (!(anchor_weight > 0.0)) throw std::invalid_argument("anchor_weight must be > 0");
   if (!(max_relative_change > 0.0)) throw std::invalid_argument("max_relative_change must be > 0");
+  if (!(min_incidence_cos > 0.0 && min_incidence_cos <= 1.0))
+    throw std::invalid_argument("min_incidence_cos must be in (0, 1]");
 }
 
 DepthRefitReport refitDepths(GridMesh* mesh, const DepthRefitConfig& config) {
@@ -42,6 +56,11 @@ DepthRefitReport refitDepths(GridMesh* mesh, const DepthRefitConfig& config) {
     const auto& fv = mesh->faceVertices(f);
     const PixelPoint pa = mesh->pixel(fv[0]), pb = mesh->pixel(fv[1]), pc = mesh->pixel(fv[2]);
     const double area = static_cast<double>(orient2d(pa, pb, pc));
+    const double incidence =
+        std::max(incidenceCos(mesh->point(fv[0]).cast<double>(), mesh->point(fv[1]).cast<double>(),
+                              mesh->point(fv[2]).cast<double>()),
+                 config.min_incidence_cos);
+    const double face_weight = incidence * incidence;
     Eigen::Matrix3d block = Eigen::Matrix3d::Zero();
     Eigen::Vector3d rhs = Eigen::Vector3d::Zero();
     const int col_begin = std::min({pa.x, pb.x, pc.x}), col_end = std::max({pa.x, pb.x, pc.x});
@@ -55,7 +74,7 @@ DepthRefitReport refitDepths(GridMesh* mesh, const DepthRefitConfig& config) {
         if (!mesh->isMeasured(pixel)) continue;
         const double z = mesh->point(pixel).z();
         const Eigen::Vector3d l(wa / area, wb / area, wc / area);
-        const double weight = z * z * z * z;
+        const double weight = face_weight * z * z * z * z;
         block.noalias() += weight * l * l.transpose();
         rhs.noalias() += weight * l / z;
         ++report.observations;

@@ -130,6 +130,23 @@ TEST(TumFrames, OtherSettingsStayValid) {
   }
 }
 
+// The depth refit weights each pixel by its face's incidence cosine, so it fits distances to the
+// surface, not along the rays: on real frames at the thesis's 20518 faces the reduced surface is
+// nearer the measured points than with plain depth residuals (min_incidence_cos = 1).
+TEST(TumFrames, RefitWeightedByIncidenceFitsTheMeasuredPointsCloser) {
+  const auto files = tumDepthFiles();
+  pe::ScanToPolyhedronConfig weighted;
+  weighted.reduction.target_faces = 20518;
+  weighted.reduction.limit = std::numeric_limits<double>::infinity();
+  pe::ScanToPolyhedronConfig plain = weighted;
+  plain.refit.min_incidence_cos = 1.0;
+  for (size_t i = 0; i < files.size(); i += 100) {
+    const double weighted_rms = checkFrame(files[i], weighted, true).error.rms_m;
+    const double plain_rms = checkFrame(files[i], plain, true).error.rms_m;
+    EXPECT_LT(weighted_rms, plain_rms) << fs::path(files[i]).filename().string();
+  }
+}
+
 TEST(TumFrames, TheCloudPathGivesTheSamePolyhedronAsTheDepthPath) {
   const std::string path = tumDepthFiles()[17];
   const pe::DepthImage depth = pe::readTumDepthPng(path);

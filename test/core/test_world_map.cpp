@@ -463,12 +463,12 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
 // build_map on the first 60 shipped frames gives the same map under four malloc settings. The
 // corefinement numbers its output by heap addresses, and the re-simplification breaks ties by
 // index: without renumbering each union's result by its geometry (canonicalMesh) the four maps
-// came out with 3,600, 3,488, 3,600 and 3,516 faces (this test fails then). With it they are most
-// often the same file, but not always: CGAL's corefinement orders some of its work by box
-// addresses, and on some memory layouts triangulates a union differently (with
-// GLIBC_TUNABLES=glibc.malloc.top_pad=1048576 the same 3,538 faces triangulated otherwise; in one
-// run of .ci/run two of the four files differed).
-// So the maps must agree in faces, obstacle area and volume to 0.5%, not byte for byte.
+// came out with 3,600, 3,488, 3,600 and 3,516 faces (this test fails then). With it they have the
+// same faces and are most often the same file, but not always: CGAL's corefinement orders some of
+// its work by box addresses, and on some memory layouts triangulates a union differently (with
+// GLIBC_TUNABLES=glibc.malloc.arena_max=1:glibc.malloc.top_pad=1048576 the same 3,528 faces are
+// triangulated otherwise; in one run of .ci/run two of the four files differed). So the maps must
+// agree in faces, obstacle area and volume to 0.5%, not byte for byte.
 TEST(WorldMapTum, SameScansGiveTheSameMapUnderMallocSettings) {
   const char* settings[] = {"", "glibc.malloc.mmap_threshold=4096", "glibc.malloc.perturb=85",
                             "glibc.malloc.tcache_count=0"};
