@@ -373,11 +373,12 @@ int absorbSmallRegions(double min_area_m2, SurfaceMesh* mesh) {
     for (int id : order) {
       TypeRegion& region = regions[id];
       if (region.area_m2 >= min_area_m2) break;
-      const int own = classOf(region.faces.front());
+      // Walls stay, and so does a region next to one (with three classes, the only way to border
+      // two).
       const int wall = 1 << 2;
-      if (own == 2 || region.neighbour_classes == 0 || (region.neighbour_classes & wall) ||
-          (region.neighbour_classes & (region.neighbour_classes - 1)))
-        continue;  // a wall, or next to a wall, or between two other regions
+      if (classOf(region.faces.front()) == 2 || region.neighbour_classes == 0 ||
+          (region.neighbour_classes & wall) != 0)
+        continue;
       bool next_to_changed = false;
       for (Face f : region.faces) {
         for (auto h : CGAL::halfedges_around_face(mesh->halfedge(f), *mesh)) {
