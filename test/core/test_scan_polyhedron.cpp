@@ -139,4 +139,9 @@ TEST(ScanPolyhedron, BadInputIsRejectedWithAReason) {
   EXPECT_THROW(pe::scanToPolyhedron(pe::testing::planeDepth(40, 30, 1.0f), k,
                                     Eigen::Isometry3d::Identity(), config),
                std::invalid_argument);
+  config = {};
+  config.refit.min_incidence_cos = 0.0;  // faces seen edge-on would not count at all
+  EXPECT_THROW(pe::scanToPolyhedron(pe::testing::planeDepth(40, 30, 1.0f), k,
+                                    Eigen::Isometry3d::Identity(), config),
+               std::invalid_argument);
 }

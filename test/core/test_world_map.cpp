@@ -415,13 +415,26 @@ TEST(WorldMap, LoadRejectsBrokenFiles) {
 }
 
 TEST(WorldMap, ConfigValidationNamesTheField) {
-  WorldMapConfig config;
-  config.block_size = -1.0;
-  try {
-    WorldMap map(config);
-    FAIL() << "a negative block size was accepted";
-  } catch (const std::invalid_argument& error) {
-    EXPECT_NE(std::string(error.what()).find("block_size"), std::string::npos);
+  struct Bad {
+    const char* field;
+    double WorldMapConfig::*member;
+    double value;
+  };
+  const Bad bad[] = {
+      {"block_size", &WorldMapConfig::block_size, -1.0},
+      {"boundary_simplify_tolerance", &WorldMapConfig::boundary_simplify_tolerance, -0.01},
+      {"min_region_area", &WorldMapConfig::min_region_area,
+       std::numeric_limits<double>::quiet_NaN()},
+  };
+  for (const Bad& entry : bad) {
+    WorldMapConfig config;
+    config.*entry.member = entry.value;
+    try {
+      WorldMap map(config);
+      ADD_FAILURE() << entry.field << " = " << entry.value << " was accepted";
+    } catch (const std::invalid_argument& error) {
+      EXPECT_NE(std::string(error.what()).find(entry.field), std::string::npos) << error.what();
+    }
   }
 }
 
