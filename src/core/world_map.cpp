@@ -743,6 +743,8 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   }
   std::vector<std::pair<BlockKey, SurfaceMesh>> changed;
   const double size = config_.block_size;
+  const SimplifyTolerance tolerance{config_.simplify_tolerance, config_.frontier_simplify_tolerance,
+                                    config_.boundary_simplify_tolerance, config_.min_region_area};
   try {
     for (const auto& v : scan_world.vertices) {
       if (!v.allFinite()) throw Rejected("the scan has a non-finite vertex");
@@ -823,9 +825,6 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           }
           // Union the scan's share of the block, retrying with a perturbed scan if it fails.
           SurfaceMesh merged;
-          const SimplifyTolerance tolerance{
-              config_.simplify_tolerance, config_.frontier_simplify_tolerance,
-              config_.boundary_simplify_tolerance, config_.min_region_area};
           for (int attempt = 0;; ++attempt) {
             try {
               SurfaceMesh piece;

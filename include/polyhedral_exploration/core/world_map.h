@@ -49,8 +49,9 @@ struct WorldMapConfig {
   // Metres; how far the re-simplification may move a type boundary next to an obstacle (where the
   // observed surface ends and a frontier begins) while straightening it; never less than
   // simplify_tolerance, and the surface itself stays within that. Such a boundary is the edge of
-  // what a view measured, as uncertain as the Kinect's edges (centimetres); held to a centimetre,
-  // its curves kept most of the map's vertices.
+  // what a view measured, and the scans are themselves 10-13 mm RMS off the measured points at
+  // ~1300 faces (bench/results/reduction_bench.md); held to a centimetre, these curves kept 3,505
+  // of the 200-frame map's 5,093 vertices.
   double boundary_simplify_tolerance = 0.02;
   // Metres: each scan is shrunk towards its sensor by this much before the union (vertices slide
   // along their rays, so the scan stays star-shaped). Free space that repeated observations agree
