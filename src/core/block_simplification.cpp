@@ -58,6 +58,7 @@ struct Constraints {
   }
   SimplifyTolerance tolerance;
   const std::vector<CGAL::Bbox_3>* frozen;
+  const std::vector<char>* removable;  // by vertex index: may this vertex collapse away?
 
   bool touchesObstacle(Vertex v) const {
     for (Halfedge h : CGAL::halfedges_around_target(v, *mesh)) {
@@ -88,6 +89,7 @@ struct Constraints {
   // straight (within the tolerance, or the boundary tolerance if larger, of the line from `kept` to
   // the curve's next vertex: a corner of the curve stays, or the region it bounds would shrink).
   bool mayCollapse(Vertex removed, Vertex kept, Halfedge h) const {
+    if (!(*removable)[removed.idx()]) return false;
     if ((wallMask(removed) & ~wallMask(kept)) != 0) return false;
     const int boundary_edges = typeBoundaryEdges(removed);
     if (boundary_edges == 0) return true;
@@ -228,7 +230,10 @@ struct KeepFacesSound {
     changed_ids.clear();
     old_faces.clear();
     nearby.clear();
+    // Only the faces of an end that moves change shape: a half-edge collapse leaves the other end
+    // where it is, and its faces as they are (but for the two that vanish with the edge).
     for (const auto moved : {v0, v1}) {
+      if (mesh.point(moved) == *placement) continue;
       for (const auto h : CGAL::halfedges_around_target(moved, mesh)) {
         if (mesh.is_border(h)) continue;
         old_faces.push_back(mesh.face(h));
@@ -297,12 +302,15 @@ struct KeepFacesSound {
   }
 };
 
-// Merges the two quadrics into the surviving vertex.
+// Merges the two quadrics into the surviving vertex. It keeps the removability of the end whose
+// position it takes (edge collapse may keep either end's index).
 template <class Mesh, class QuadricMap>
-struct MergeQuadrics : SMS::Edge_collapse_visitor_base<Mesh> {
+struct MergeVertexData : SMS::Edge_collapse_visitor_base<Mesh> {
   QuadricMap* quadrics;
+  std::vector<char>* removable;
   VertexQuadric merged;
-  explicit MergeQuadrics(QuadricMap* q) : quadrics(q) {}
+  char merged_removable = 1;
+  MergeVertexData(QuadricMap* q, std::vector<char>* r) : quadrics(q), removable(r) {}
   template <class Profile, class Point>
   void OnCollapsing(const Profile& profile, const boost::optional<Point>& placement) {
     if (!placement) return;
@@ -310,10 +318,13 @@ struct MergeQuadrics : SMS::Edge_collapse_visitor_base<Mesh> {
     merged = VertexQuadric();
     merged.absorb((*quadrics)[profile.v0()], toVector(profile.p0()) - x);
     merged.absorb((*quadrics)[profile.v1()], toVector(profile.p1()) - x);
+    const auto stays = *placement == profile.p0() ? profile.v0() : profile.v1();
+    merged_removable = (*removable)[stays.idx()];
   }
   template <class Profile, class Vertex>
   void OnCollapsed(const Profile&, const Vertex& kept) {
     (*quadrics)[kept] = merged;
+    (*removable)[kept.idx()] = merged_removable;
   }
 };
 
@@ -408,14 +419,58 @@ Eigen::Vector3d toVector3d(const Point& p) {
   return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
 }
 
+// How far around what an operation changed (in edges) the simplification revisits a block. The
+// rest was simplified when it was made; revisited, its collapses were refused again at every union.
+constexpr int kChangedRings = 2;
+
+// Which vertices may collapse away (by index): all, or (given `settled`) those within
+// kChangedRings edges of a vertex not at a settled point or of a face absorbSmallRegions retyped.
+template <class Mesh>
+std::vector<char> removableVertices(const Mesh& mesh, const std::vector<Kernel::Point_3>* settled,
+                                    const std::vector<uint8_t>& types_before) {
+  std::vector<char> removable(mesh.number_of_vertices(), settled == nullptr ? 1 : 0);
+  if (settled == nullptr) return removable;
+  const auto types =
+      mesh.template property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName).first;
+  std::vector<typename Mesh::Vertex_index> ring, next;
+  auto mark = [&](typename Mesh::Vertex_index v, std::vector<typename Mesh::Vertex_index>* to) {
+    if (removable[v.idx()]) return;
+    removable[v.idx()] = 1;
+    to->push_back(v);
+  };
+  for (auto v : mesh.vertices()) {
+    if (!std::binary_search(settled->begin(), settled->end(), mesh.point(v))) mark(v, &ring);
+  }
+  for (auto f : mesh.faces()) {
+    if (types[f] == types_before[f.idx()]) continue;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) mark(v, &ring);
+  }
+  for (int k = 0; k < kChangedRings; ++k) {
+    next.clear();
+    for (auto v : ring) {
+      for (auto u : CGAL::vertices_around_target(mesh.halfedge(v), mesh)) mark(u, &next);
+    }
+    ring.swap(next);
+  }
+  return removable;
+}
+
 }  // namespace
 
 template <class Mesh>
 int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance& tolerance,
-                      const std::vector<CGAL::Bbox_3>& frozen, Mesh* mesh) {
+                      const std::vector<CGAL::Bbox_3>& frozen, Mesh* mesh,
+                      const std::vector<Kernel::Point_3>* settled) {
   if (tolerance.off()) return 0;
   mesh->collect_garbage();
+  auto types =
+      mesh->template add_property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName, 0)
+          .first;
+  std::vector<uint8_t> types_before;
+  types_before.reserve(mesh->number_of_faces());
+  for (auto f : mesh->faces()) types_before.push_back(types[f]);  // faces are numbered 0..n-1
   absorbSmallRegions(tolerance.min_region_m2, mesh);
+  std::vector<char> removable = removableVertices(*mesh, settled, types_before);
   using Vertex = typename Mesh::Vertex_index;
   using QuadricMap = typename Mesh::template Property_map<Vertex, VertexQuadric>;
   QuadricMap quadrics = mesh->template add_property_map<Vertex, VertexQuadric>("v:quadric").first;
@@ -433,23 +488,24 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
   }
   const Constraints<Mesh> constraints{
       mesh,
-      mesh->template add_property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName, 0)
-          .first,
+      types,
       {cube.xmin(), cube.xmax(), cube.ymin(), cube.ymax(), cube.zmin(), cube.zmax()},
       tolerance,
-      &frozen};
+      &frozen,
+      &removable};
   const int collapses = SMS::edge_collapse(
       *mesh, CostAboveTolerance(),
       CGAL::parameters::get_cost(QuadricCost<Mesh, QuadricMap>{&constraints, &quadrics})
           .get_placement(HalfedgePlacement<Mesh, QuadricMap>{&constraints, &quadrics})
           .filter(KeepFacesSound{1e-14})
-          .visitor(MergeQuadrics<Mesh, QuadricMap>(&quadrics)));
+          .visitor(MergeVertexData<Mesh, QuadricMap>(&quadrics, &removable)));
   mesh->remove_property_map(quadrics);
   mesh->collect_garbage();
   return collapses;
 }
 
 template int simplifyBlockMesh<SurfaceMesh>(const Kernel::Iso_cuboid_3&, const SimplifyTolerance&,
-                                            const std::vector<CGAL::Bbox_3>&, SurfaceMesh*);
+                                            const std::vector<CGAL::Bbox_3>&, SurfaceMesh*,
+                                            const std::vector<Kernel::Point_3>*);
 
 }  // namespace polyhedral_exploration

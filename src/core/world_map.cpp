@@ -393,23 +393,26 @@ bool corefine(BooleanOperation op, Mesh& a, Mesh& b, Mesh& out) {
 // after the full check.
 Defect simplifyAndCheck(const SurfaceMesh& mesh, const Kernel::Iso_cuboid_3& cube,
                         const SimplifyTolerance& tolerance, const std::vector<CGAL::Bbox_3>& frozen,
-                        StageTimes* times, SurfaceMesh* simplified) {
+                        const std::vector<Kernel::Point_3>* settled, StageTimes* times,
+                        SurfaceMesh* simplified) {
   StageClock clock;
   *simplified = mesh;
   if (!tolerance.off() && mesh.number_of_faces() > 12)
-    simplifyBlockMesh(cube, tolerance, frozen, simplified);
+    simplifyBlockMesh(cube, tolerance, frozen, simplified, settled);
   times->simplify_ms += clock.lapMs();
   const Defect defect = findDefectReorienting(simplified);
   times->validate_ms += clock.lapMs();
   return defect;
 }
 
-// `valid` re-simplified within `tolerance`. Where a simplification breaks the block (a collapse
-// folds a face through one farther away than the simplifier checks), it is redone with the corners
-// of the offending faces frozen; if that does not converge, the block stays unsimplified.
-// `first_defect`: the defect of the simplification without frozen places, if the caller tried it.
+// `valid` re-simplified within `tolerance` (where it is not at a `settled` point, see
+// simplifyBlockMesh). Where a simplification breaks the block (a collapse folds a face through one
+// farther away than the simplifier checks), it is redone with the corners of the offending faces
+// frozen; if that does not converge, the block stays unsimplified. `first_defect`: the defect of
+// the simplification without frozen places, if the caller tried it.
 SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboid_3& cube,
-                               const SimplifyTolerance& tolerance, StageTimes* times,
+                               const SimplifyTolerance& tolerance,
+                               const std::vector<Kernel::Point_3>* settled, StageTimes* times,
                                const Defect* first_defect = nullptr) {
   if (tolerance.off() || valid.number_of_faces() <= 12) return valid;
   std::vector<CGAL::Bbox_3> frozen;
@@ -424,7 +427,8 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
   }
   for (; round < kSimplificationRounds; ++round) {
     SurfaceMesh simplified;
-    const Defect defect = simplifyAndCheck(valid, cube, tolerance, frozen, times, &simplified);
+    const Defect defect =
+        simplifyAndCheck(valid, cube, tolerance, frozen, settled, times, &simplified);
     if (defect.reason.empty()) {
       times->frozen_regions += static_cast<int>(frozen.size());
       return simplified;
@@ -434,6 +438,26 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
   }
   ++times->simplifications_dropped;
   return valid;
+}
+
+// The scan simplified as the blocks are (within `tolerance`; it lies on no block wall), if that
+// leaves it valid, else the scan as it is. Its pieces are cut from the simplified scan: simplifying
+// only each piece simplified the scan over again in every block it reaches. (On the shipped frames,
+// a 1,358-face scan came out at 616 faces.)
+SurfaceMesh simplifiedScan(const SurfaceMesh& scan, const SimplifyTolerance& tolerance,
+                           StageTimes* times) {
+  if (tolerance.off()) return scan;
+  const CGAL::Bbox_3 box = PMP::bbox(scan);
+  const double margin = 1.0;  // metres: no vertex on the planes of this cube
+  const Kernel::Iso_cuboid_3 around(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin,
+                                    box.xmax() + margin, box.ymax() + margin, box.zmax() + margin);
+  SurfaceMesh simplified;
+  const Defect defect = simplifyAndCheck(scan, around, tolerance, {}, nullptr, times, &simplified);
+  if (!defect.reason.empty()) {
+    ++times->simplifications_dropped;
+    return scan;
+  }
+  return simplified;
 }
 
 // a op b with face types, simplified within `tolerance` (0: not simplified), as a valid block.
@@ -447,6 +471,13 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
   const auto cube = cubeOf(key, block_size);
   StageClock clock;
   std::string reason;
+  // The operands were simplified before: only the result's new parts are (see simplifyBlockMesh).
+  std::vector<Kernel::Point_3> settled;
+  settled.reserve(a_in.number_of_vertices() + b_in.number_of_vertices());
+  for (const SurfaceMesh* operand : {&a_in, &b_in}) {
+    for (auto v : operand->vertices()) settled.push_back(operand->point(v));
+  }
+  std::sort(settled.begin(), settled.end());
   try {
     SurfaceMesh a = a_in, b = b_in, out;
     const bool ok = corefine(op, a, b, out);
@@ -463,12 +494,14 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
         // broke (redone exactly) from a simplification that broke the block (redone with frozen
         // places).
         SurfaceMesh simplified;
-        const Defect first = simplifyAndCheck(out, cube, tolerance, {}, times, &simplified);
+        const Defect first =
+            simplifyAndCheck(out, cube, tolerance, {}, &settled, times, &simplified);
         if (first.reason.empty()) return simplified;
         clock.lapMs();  // simplifyAndCheck booked its own time
         reason = findDefect(out).reason;
         times->validate_ms += clock.lapMs();
-        if (reason.empty()) return simplifyValidBlock(out, cube, tolerance, times, &first);
+        if (reason.empty())
+          return simplifyValidBlock(out, cube, tolerance, &settled, times, &first);
       }
     } else {
       reason = "the corefinement could not build a manifold result";
@@ -511,7 +544,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       throw Rejected(reason + "; rounding the exact result: " + defect.reason);
     rounded = canonicalMesh(rounded);
     resolveCoincidentTypes(a_in, b_in, rankOf(op), &rounded);
-    return simplifyValidBlock(rounded, cube, tolerance, times);
+    return simplifyValidBlock(rounded, cube, tolerance, &settled, times);
   } catch (const Rejected& rejection) {
     throw Rejected(std::string(operation) + " in block (" + std::to_string(key.x) + ", " +
                    std::to_string(key.y) + ", " + std::to_string(key.z) + "): " + rejection.what());
@@ -757,7 +790,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     // The scan, perturbed for retry k: shrunk by a little more, and shifted by half that much.
     // (Shrinking alone slides vertices along their rays, which leaves the side faces in their
     // planes through the sensor; the shift moves those too.)
-    auto scanMesh = [&](int attempt) {
+    auto scanMesh = [&](int attempt, StageTimes* times) {
       const double extra[6] = {0.0, 0.001, 0.003, 0.009, 0.027, 0.081};
       const double shrink = extra[std::min(attempt, 5)];
       const Eigen::Vector3d shift = 0.5 * shrink * Eigen::Vector3d(0.48, 0.64, 0.6).normalized();
@@ -772,9 +805,13 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
       if (mesh.is_empty()) throw Rejected("the scan is empty");
       if (!CGAL::is_closed(mesh)) throw Rejected("the scan is not closed");
       if (!(PMP::volume(mesh) > 0.0)) throw Rejected("the scan is not outward-oriented");
-      return mesh;
+      return simplifiedScan(mesh, tolerance, times);
     };
-    const SurfaceMesh scan = scanMesh(0);
+    StageTimes scan_times;
+    const SurfaceMesh scan = scanMesh(0, &scan_times);
+    report.clip_ms += scan_times.simplify_ms;
+    report.validate_ms -= scan_times.simplify_ms;  // booked by the next lap too
+    report.simplifications_dropped += scan_times.simplifications_dropped;
     const ScanTree scan_tree(faces(scan).first, faces(scan).second, scan);
     const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside_scan(
         scan_tree);
@@ -832,7 +869,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               if (!crossed) {
                 piece = cubeMesh(key, size);
               } else {
-                const SurfaceMesh perturbed = attempt == 0 ? scan : scanMesh(attempt);
+                const SurfaceMesh perturbed = attempt == 0 ? scan : scanMesh(attempt, &clip);
                 piece =
                     booleanWithTypes(perturbed, cubeMesh(key, size),
                                      BooleanOperation::kIntersection, key, size, tolerance, &clip);

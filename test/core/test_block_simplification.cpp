@@ -1,7 +1,13 @@
-// Block re-simplification: small type regions take the type of the region around them.
+// Block re-simplification: small type regions take the type of the region around them; only what
+// an operation changed is simplified again.
 #include <gtest/gtest.h>
 
+#include <CGAL/Polygon_mesh_processing/measure.h>
+
+#include <algorithm>
+#include <array>
 #include <functional>
+#include <map>
 #include <vector>
 
 #include "polyhedral_exploration/core/block_simplification.h"
@@ -104,6 +110,110 @@ TEST(AbsorbSmallRegions, OffAtZero) {
       [](int i, int j) { return i == 2 && j == 2 ? FaceType::kFrontierFar : FaceType::kObstacle; });
   EXPECT_EQ(absorbSmallRegions(0.0, &mesh), 0);
   EXPECT_EQ(cellType(mesh, 2, 2), FaceType::kFrontierFar);
+}
+
+constexpr int kBoxCells = 6;  // a 1 m box, each side a grid of 6 x 6 cells, inside block [0, 4]^3
+
+// The box [1.5, 2.5]^3, closed and outward-oriented, every face an obstacle.
+SurfaceMesh griddedBox() {
+  SurfaceMesh mesh;
+  std::map<std::array<int, 3>, SurfaceMesh::Vertex_index> lattice;
+  auto at = [&](const std::array<int, 3>& c) {
+    auto it = lattice.find(c);
+    if (it != lattice.end()) return it->second;
+    const double step = 1.0 / kBoxCells;
+    const auto v =
+        mesh.add_vertex(Kernel::Point_3(1.5 + c[0] * step, 1.5 + c[1] * step, 1.5 + c[2] * step));
+    lattice.emplace(c, v);
+    return v;
+  };
+  FaceTypeMap types = faceTypeMap(mesh);
+  for (int axis = 0; axis < 3; ++axis) {
+    const int u = (axis + 1) % 3, w = (axis + 2) % 3;
+    for (int side : {0, kBoxCells}) {
+      for (int i = 0; i < kBoxCells; ++i) {
+        for (int j = 0; j < kBoxCells; ++j) {
+          std::array<SurfaceMesh::Vertex_index, 4> q;
+          const int corner[4][2] = {{i, j}, {i + 1, j}, {i + 1, j + 1}, {i, j + 1}};
+          for (int k = 0; k < 4; ++k) {
+            std::array<int, 3> c{};
+            c[axis] = side;
+            c[u] = corner[k][0];
+            c[w] = corner[k][1];
+            q[k] = at(c);
+          }
+          if (side == 0) std::swap(q[1], q[3]);  // the normal e_u x e_w = e_axis points in
+          types[mesh.add_face(q[0], q[1], q[2])] = static_cast<uint8_t>(FaceType::kObstacle);
+          types[mesh.add_face(q[0], q[2], q[3])] = static_cast<uint8_t>(FaceType::kObstacle);
+        }
+      }
+    }
+  }
+  return mesh;
+}
+
+std::vector<Kernel::Point_3> sortedPoints(const SurfaceMesh& mesh) {
+  std::vector<Kernel::Point_3> points;
+  for (auto v : mesh.vertices()) points.push_back(mesh.point(v));
+  std::sort(points.begin(), points.end());
+  return points;
+}
+
+const Kernel::Iso_cuboid_3 kBlock(0.0, 0.0, 0.0, 4.0, 4.0, 4.0);
+const SimplifyTolerance kTolerance{0.01, 0.05, 0.02, 0.02};
+
+TEST(SimplifyBlockMesh, GriddedBoxIsAValidStartAndSimplifiesWhenNothingIsSettled) {
+  SurfaceMesh mesh = griddedBox();
+  ASSERT_TRUE(CGAL::is_closed(mesh));
+  ASSERT_NEAR(CGAL::Polygon_mesh_processing::volume(mesh), 1.0, 1e-12);
+  EXPECT_GT(simplifyBlockMesh(kBlock, kTolerance, {}, &mesh), 0);
+  EXPECT_LT(mesh.number_of_faces(), 50u);  // of 432: flat sides need few triangles
+  EXPECT_NEAR(CGAL::Polygon_mesh_processing::volume(mesh), 1.0, 1e-9);
+}
+
+TEST(SimplifyBlockMesh, SettledMeshStaysAsItIs) {
+  SurfaceMesh mesh = griddedBox();
+  const auto settled = sortedPoints(mesh);
+  EXPECT_EQ(simplifyBlockMesh(kBlock, kTolerance, {}, &mesh, &settled), 0);
+  EXPECT_EQ(mesh.number_of_faces(), 432u);
+}
+
+TEST(SimplifyBlockMesh, OnlyTheNeighbourhoodOfANewVertexIsSimplified) {
+  SurfaceMesh mesh = griddedBox();
+  const auto all = sortedPoints(mesh);
+  // The centre of the top side (z = 2.5) is new: it and its neighbours two edges around may go.
+  const Kernel::Point_3 centre(2.0, 2.0, 2.5);
+  std::vector<Kernel::Point_3> settled;
+  for (const auto& p : all) {
+    if (p != centre) settled.push_back(p);
+  }
+  ASSERT_EQ(settled.size() + 1, all.size());
+  EXPECT_GT(simplifyBlockMesh(kBlock, kTolerance, {}, &mesh, &settled), 0);
+  const auto after = sortedPoints(mesh);
+  EXPECT_LT(after.size(), all.size());
+  for (const auto& p : all) {
+    // Farther than two cells from the centre, or on another side: untouched.
+    const double step = 1.0 / kBoxCells;
+    const bool near =
+        p.z() == 2.5 && std::abs(p.x() - 2.0) < 2.5 * step && std::abs(p.y() - 2.0) < 2.5 * step;
+    if (!near) {
+      EXPECT_TRUE(std::binary_search(after.begin(), after.end(), p)) << p;
+    }
+  }
+}
+
+TEST(SimplifyBlockMesh, FacesRetypedBySmallRegionAbsorptionCountAsChanged) {
+  // A frontier speck (one cell, 1/36 m^2) on the settled box is absorbed into the surface; around
+  // it, the box simplifies.
+  SimplifyTolerance tolerance = kTolerance;
+  tolerance.min_region_m2 = 0.05;
+  SurfaceMesh mesh = griddedBox();
+  const auto settled = sortedPoints(mesh);
+  FaceTypeMap types = faceTypeMap(mesh);
+  types[SurfaceMesh::Face_index(0)] = static_cast<uint8_t>(FaceType::kFrontierFar);
+  types[SurfaceMesh::Face_index(1)] = static_cast<uint8_t>(FaceType::kFrontierFar);
+  EXPECT_GT(simplifyBlockMesh(kBlock, tolerance, {}, &mesh, &settled), 0);
+  for (auto f : mesh.faces()) EXPECT_EQ(faceTypeOf(mesh, f), FaceType::kObstacle);
 }
 
 }  // namespace

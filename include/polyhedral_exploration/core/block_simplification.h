@@ -28,6 +28,11 @@ namespace polyhedral_exploration {
 // an end inside one of the `frozen` boxes collapses (the caller freezes where an earlier attempt
 // broke the mesh).
 //
+// `settled` (sorted, optional): points of meshes simplified before, say the two operands of the
+// union that made `mesh`. Then only what is new is simplified: vertices not at one of these points
+// (the intersection curves), vertices of faces absorbSmallRegions retyped, and their neighbours two
+// edges around; the rest stays as it was.
+//
 // Tolerances (metres) by what a vertex touches: near an obstacle face the observed surface must
 // stay within `obstacle_m`; vertices of frontier and block-wall faces only (the boundary of the
 // unknown, mostly metres away where missing data was re-projected) within `frontier_m`.
@@ -53,6 +58,7 @@ int absorbSmallRegions(double min_area_m2, SurfaceMesh* mesh);
 
 template <class Mesh>
 int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance& tolerance,
-                      const std::vector<CGAL::Bbox_3>& frozen, Mesh* mesh);
+                      const std::vector<CGAL::Bbox_3>& frozen, Mesh* mesh,
+                      const std::vector<Kernel::Point_3>* settled = nullptr);
 
 }  // namespace polyhedral_exploration

@@ -9,19 +9,19 @@
 // on what it touches, not on the size of the map.
 //
 // integrate(scan) first settles the scan's vertices that agree with the map into it
-// (WorldMapConfig::settle_depth), then, for every block the scan reaches and says something new
-// about: intersects the scan with the block's cube, unions the piece into the block with
-// PMP::corefine_and_compute_union (types carried by a corefinement visitor: sub-faces inherit their
-// parent's type, copies keep theirs; where faces of the two operands coincide, obstacle beats
-// frontier, and free space through a wall beats both), re-simplifies it by edge collapse
-// (block_simplification.h) and checks the result (closed, manifold, no degenerate face, free of
-// self-intersections, bounding a volume, with small inside-out pieces turned the right way out
-// again). When the check fails, the unsimplified union is checked too: if it is broken, the
-// operation is redone with exact constructions and rounded, vertices that rounding put on the wrong
-// side of a nearly coplanar face pushed back to the exact side (failing that, redone with the scan
-// shrunk a little); if it is valid, the simplification is redone with the broken places frozen. All
-// blocks change together or none does: a scan that fails anywhere leaves the map exactly as it was
-// and is reported with the reason.
+// (WorldMapConfig::settle_depth) and simplifies the scan as the blocks are, then, for every block
+// the scan reaches and says something new about: intersects the scan with the block's cube, unions
+// the piece into the block with PMP::corefine_and_compute_union (types carried by a corefinement
+// visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of the two
+// operands coincide, obstacle beats frontier, and free space through a wall beats both),
+// re-simplifies what the operation changed by edge collapse (block_simplification.h) and checks the
+// result (closed, manifold, no degenerate face, free of self-intersections, bounding a volume, with
+// small inside-out pieces turned the right way out again). When the check fails, the unsimplified
+// union is checked too: if it is broken, the operation is redone with exact constructions and
+// rounded, vertices that rounding put on the wrong side of a nearly coplanar face pushed back to
+// the exact side (failing that, redone with the scan shrunk a little); if it is valid, the
+// simplification is redone with the broken places frozen. All blocks change together or none does:
+// a scan that fails anywhere leaves the map exactly as it was and is reported with the reason.
 #pragma once
 
 #include <cstdint>
@@ -123,7 +123,7 @@ struct IntegrationReport {
   int exact_operations = 0;         // booleans redone with exact constructions
   int rounding_repairs = 0;         // of them, rounded results whose crossings were pushed apart
   double settle_ms = 0.0;           // moving the scan's vertices that agree with the map into it
-  double clip_ms = 0.0;             // scan pieces per block
+  double clip_ms = 0.0;             // the scan simplified once, and its pieces per block
   double union_ms = 0.0;            // corefinement unions
   double simplify_ms = 0.0;         // re-simplification
   double validate_ms = 0.0;         // closed, manifold, self-intersection checks
