@@ -56,6 +56,7 @@ add_library(${PROJECT_NAME}_core
   src/core/scan_grid.cpp
   src/core/scan_to_polyhedron.cpp
   src/core/surface_distance.cpp
+  src/core/triangle_crossing.cpp
   src/core/tum_dataset.cpp
   src/core/typed_surface_mesh.cpp
   src/core/world_map.cpp
@@ -127,6 +128,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_tum_frames.cpp
     test/core/test_rounding_repair.cpp
     test/core/test_block_simplification.cpp
+    test/core/test_triangle_crossing.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
   )

@@ -10,6 +10,7 @@
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
 
+#include "polyhedral_exploration/core/triangle_crossing.h"
 #include "polyhedral_exploration/core/vertex_quadric.h"
 
 namespace polyhedral_exploration {
@@ -161,39 +162,6 @@ struct CostAboveTolerance {
     return CGAL::to_double(cost) > 1.0;
   }
 };
-
-// Would triangles t and u (corner vertex ids ti, ui; equal ids are the same vertex) intersect other
-// than in the vertices and edge they share? Exact predicates.
-template <class K>
-bool trianglesCross(const typename K::Triangle_3& t, const int ti[3],
-                    const typename K::Triangle_3& u, const int ui[3]) {
-  int shared_t[3], shared_u[3], shared = 0;
-  for (int i = 0; i < 3; ++i) {
-    for (int j = 0; j < 3; ++j) {
-      if (ti[i] == ui[j]) {
-        shared_t[shared] = i;
-        shared_u[shared] = j;
-        ++shared;
-      }
-    }
-  }
-  if (shared == 0) return CGAL::do_intersect(t, u);
-  if (shared >= 3) return true;  // a duplicate face
-  if (shared == 1) {
-    // They touch in vertex p; they cross if the edge of one opposite p meets the other.
-    const int a = shared_t[0], b = shared_u[0];
-    const typename K::Segment_3 t_far(t[(a + 1) % 3], t[(a + 2) % 3]),
-        u_far(u[(b + 1) % 3], u[(b + 2) % 3]);
-    return CGAL::do_intersect(t_far, u) || CGAL::do_intersect(u_far, t);
-  }
-  // They share an edge: they overlap if they are coplanar with their third corners on the same
-  // side.
-  const int t_third = 3 - shared_t[0] - shared_t[1], u_third = 3 - shared_u[0] - shared_u[1];
-  const auto& p = t[shared_t[0]];
-  const auto& q = t[shared_t[1]];
-  if (!CGAL::coplanar(p, q, t[t_third], u[u_third])) return false;
-  return CGAL::coplanar_orientation(p, q, t[t_third], u[u_third]) == CGAL::POSITIVE;
-}
 
 // Refuses collapses that would make a face almost degenerate (one that already is may stay so),
 // turn a face with a normal by more than 60 degrees, or make a face cross one nearby (touching the

@@ -3,6 +3,7 @@
 #include "polyhedral_exploration/core/block_simplification.h"
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/core/triangle_crossing.h"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -220,7 +221,10 @@ struct Defect {
 // when the full check follows on the simplified mesh.
 enum class Checks { kAll, kTopology };
 
-Defect findDefect(const SurfaceMesh& mesh, Checks checks = Checks::kAll) {
+// `unchanged` (optional): a valid mesh that `mesh` shares faces with (the block it was made from):
+// only pairs with a face not in it are tested for crossings.
+Defect findDefect(const SurfaceMesh& mesh, Checks checks = Checks::kAll,
+                  const SurfaceMesh* unchanged = nullptr) {
   Defect defect;
   if (mesh.is_empty()) return defect;
   if (!CGAL::is_closed(mesh)) {
@@ -250,7 +254,11 @@ Defect findDefect(const SurfaceMesh& mesh, Checks checks = Checks::kAll) {
   }
   if (!defect.reason.empty() || checks == Checks::kTopology) return defect;
   std::vector<std::pair<Face, Face>> crossing;
-  PMP::self_intersections(mesh, std::back_inserter(crossing));
+  if (unchanged == nullptr) {
+    PMP::self_intersections(mesh, std::back_inserter(crossing));
+  } else {
+    crossing = crossingFacesOutside(mesh, *unchanged);
+  }
   for (const auto& pair : crossing) {
     for (Face f : {pair.first, pair.second}) {
       for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
@@ -278,11 +286,11 @@ Defect findDefect(const SurfaceMesh& mesh, Checks checks = Checks::kAll) {
 // The defect of `mesh`, after turning its inside-out components the right way out if that was one
 // (PMP::orient_to_bound_a_volume; they are small pieces of free space that a collapse or rounding
 // turned over, and only their orientation is wrong).
-Defect findDefectReorienting(SurfaceMesh* mesh) {
-  Defect defect = findDefect(*mesh);
+Defect findDefectReorienting(SurfaceMesh* mesh, const SurfaceMesh* unchanged = nullptr) {
+  Defect defect = findDefect(*mesh, Checks::kAll, unchanged);
   if (!defect.inside_out) return defect;
   PMP::orient_to_bound_a_volume(*mesh);
-  return findDefect(*mesh);
+  return findDefect(*mesh, Checks::kAll, unchanged);
 }
 
 // Grows each region by `margin` metres on every side and adds it to `frozen`.
@@ -382,38 +390,44 @@ bool corefine(BooleanOperation op, Mesh& a, Mesh& b, Mesh& out) {
   TypeVisitor<Mesh> visitor;
   visitor.add(a);
   visitor.add(b);
-  visitor.add(out);
+  if (&out != &a && &out != &b) visitor.add(out);  // in place: out is an operand
   return op == BooleanOperation::kUnion
              ? PMP::corefine_and_compute_union(a, b, out, CGAL::parameters::visitor(visitor))
              : PMP::corefine_and_compute_intersection(a, b, out,
                                                       CGAL::parameters::visitor(visitor));
 }
 
+// What the result of an operation was made from, where that saves work (both optional): the
+// sorted points of its operands (the simplification works around the others, see
+// simplifyBlockMesh) and the valid block it changed (pairs of that block's faces cannot cross).
+struct Origin {
+  const std::vector<Kernel::Point_3>* settled = nullptr;
+  const SurfaceMesh* unchanged = nullptr;
+};
+
 // `mesh` simplified within `tolerance` (not if it is off or the mesh is a bare box) and its defect
 // after the full check.
 Defect simplifyAndCheck(const SurfaceMesh& mesh, const Kernel::Iso_cuboid_3& cube,
                         const SimplifyTolerance& tolerance, const std::vector<CGAL::Bbox_3>& frozen,
-                        const std::vector<Kernel::Point_3>* settled, StageTimes* times,
-                        SurfaceMesh* simplified) {
+                        const Origin& origin, StageTimes* times, SurfaceMesh* simplified) {
   StageClock clock;
   *simplified = mesh;
   if (!tolerance.off() && mesh.number_of_faces() > 12)
-    simplifyBlockMesh(cube, tolerance, frozen, simplified, settled);
+    simplifyBlockMesh(cube, tolerance, frozen, simplified, origin.settled);
   times->simplify_ms += clock.lapMs();
-  const Defect defect = findDefectReorienting(simplified);
+  const Defect defect = findDefectReorienting(simplified, origin.unchanged);
   times->validate_ms += clock.lapMs();
   return defect;
 }
 
-// `valid` re-simplified within `tolerance` (where it is not at a `settled` point, see
-// simplifyBlockMesh). Where a simplification breaks the block (a collapse folds a face through one
-// farther away than the simplifier checks), it is redone with the corners of the offending faces
-// frozen; if that does not converge, the block stays unsimplified. `first_defect`: the defect of
-// the simplification without frozen places, if the caller tried it.
+// `valid` re-simplified within `tolerance` (around what changed, see Origin). Where a
+// simplification breaks the block (a collapse folds a face through one farther away than the
+// simplifier checks), it is redone with the corners of the offending faces frozen; if that does not
+// converge, the block stays unsimplified. `first_defect`: the defect of the simplification without
+// frozen places, if the caller tried it.
 SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboid_3& cube,
-                               const SimplifyTolerance& tolerance,
-                               const std::vector<Kernel::Point_3>* settled, StageTimes* times,
-                               const Defect* first_defect = nullptr) {
+                               const SimplifyTolerance& tolerance, const Origin& origin,
+                               StageTimes* times, const Defect* first_defect = nullptr) {
   if (tolerance.off() || valid.number_of_faces() <= 12) return valid;
   std::vector<CGAL::Bbox_3> frozen;
   int round = 0;
@@ -428,7 +442,7 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
   for (; round < kSimplificationRounds; ++round) {
     SurfaceMesh simplified;
     const Defect defect =
-        simplifyAndCheck(valid, cube, tolerance, frozen, settled, times, &simplified);
+        simplifyAndCheck(valid, cube, tolerance, frozen, origin, times, &simplified);
     if (defect.reason.empty()) {
       times->frozen_regions += static_cast<int>(frozen.size());
       return simplified;
@@ -452,7 +466,7 @@ SurfaceMesh simplifiedScan(const SurfaceMesh& scan, const SimplifyTolerance& tol
   const Kernel::Iso_cuboid_3 around(box.xmin() - margin, box.ymin() - margin, box.zmin() - margin,
                                     box.xmax() + margin, box.ymax() + margin, box.zmax() + margin);
   SurfaceMesh simplified;
-  const Defect defect = simplifyAndCheck(scan, around, tolerance, {}, nullptr, times, &simplified);
+  const Defect defect = simplifyAndCheck(scan, around, tolerance, {}, Origin(), times, &simplified);
   if (!defect.reason.empty()) {
     ++times->simplifications_dropped;
     return scan;
@@ -478,10 +492,16 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     for (auto v : operand->vertices()) settled.push_back(operand->point(v));
   }
   std::sort(settled.begin(), settled.end());
+  // A block unioned with its piece (a valid block) keeps most of its faces.
+  const Origin origin{&settled, op == BooleanOperation::kUnion ? &a_in : nullptr};
   try {
+    // In place, into the copy of a: its faces that stay are kept, not copied (7% less time).
     SurfaceMesh a = a_in, b = b_in, out;
-    const bool ok = corefine(op, a, b, out);
-    if (ok) out = canonicalMesh(out);
+    const bool ok = corefine(op, a, b, a);
+    if (ok) {
+      a.collect_garbage();
+      out = canonicalMesh(a);
+    }
     times->boolean_ms += clock.lapMs();
     if (ok) {
       snapWalls(key, block_size, &out);
@@ -494,14 +514,12 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
         // broke (redone exactly) from a simplification that broke the block (redone with frozen
         // places).
         SurfaceMesh simplified;
-        const Defect first =
-            simplifyAndCheck(out, cube, tolerance, {}, &settled, times, &simplified);
+        const Defect first = simplifyAndCheck(out, cube, tolerance, {}, origin, times, &simplified);
         if (first.reason.empty()) return simplified;
         clock.lapMs();  // simplifyAndCheck booked its own time
-        reason = findDefect(out).reason;
+        reason = findDefect(out, Checks::kAll, origin.unchanged).reason;
         times->validate_ms += clock.lapMs();
-        if (reason.empty())
-          return simplifyValidBlock(out, cube, tolerance, &settled, times, &first);
+        if (reason.empty()) return simplifyValidBlock(out, cube, tolerance, origin, times, &first);
       }
     } else {
       reason = "the corefinement could not build a manifold result";
@@ -544,7 +562,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       throw Rejected(reason + "; rounding the exact result: " + defect.reason);
     rounded = canonicalMesh(rounded);
     resolveCoincidentTypes(a_in, b_in, rankOf(op), &rounded);
-    return simplifyValidBlock(rounded, cube, tolerance, &settled, times);
+    return simplifyValidBlock(rounded, cube, tolerance, origin, times);
   } catch (const Rejected& rejection) {
     throw Rejected(std::string(operation) + " in block (" + std::to_string(key.x) + ", " +
                    std::to_string(key.y) + ", " + std::to_string(key.z) + "): " + rejection.what());
