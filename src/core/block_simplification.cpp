@@ -35,7 +35,7 @@ struct Constraints {
   double planes[6];  // xmin, xmax, ymin, ymax, zmin, zmax
 
   // Bit k set: the vertex lies exactly on wall plane k of the cube (exact comparison).
-  int wallMask(Vertex v) const {
+  int findWallMask(Vertex v) const {
     const auto& p = mesh->point(v);
     int mask = 0;
     for (int axis = 0; axis < 3; ++axis) {
@@ -52,7 +52,7 @@ struct Constraints {
   bool typeBoundary(Halfedge h) const {
     return regionOf(types[mesh->face(h)]) != regionOf(types[mesh->face(mesh->opposite(h))]);
   }
-  int typeBoundaryEdges(Vertex v) const {
+  int countTypeBoundaryEdges(Vertex v) const {
     int count = 0;
     for (Halfedge h : CGAL::halfedges_around_target(v, *mesh)) count += typeBoundary(h) ? 1 : 0;
     return count;
@@ -61,13 +61,32 @@ struct Constraints {
   const std::vector<CGAL::Bbox_3>* frozen;
   const std::vector<char>* removable;  // by vertex index: may this vertex collapse away?
 
-  bool touchesObstacle(Vertex v) const {
+  // What the policies ask of a vertex for every collapse they cost, by vertex index (kept up to
+  // date by MergeVertexData: a collapse changes them only at the kept vertex and at the two across
+  // the edge).
+  struct VertexFacts {
+    uint8_t wall_mask = 0;            // findWallMask
+    uint8_t type_boundary_edges = 0;  // countTypeBoundaryEdges, capped at 255
+    bool obstacle_contact = false;    // findsObstacle
+  };
+  std::vector<VertexFacts>* facts;
+
+  bool findsObstacle(Vertex v) const {
     for (Halfedge h : CGAL::halfedges_around_target(v, *mesh)) {
       if (!mesh->is_border(h) && static_cast<FaceType>(types[mesh->face(h)]) == FaceType::kObstacle)
         return true;
     }
     return false;
   }
+  void updateFacts(Vertex v) const {
+    VertexFacts& f = (*facts)[v.idx()];
+    f.wall_mask = static_cast<uint8_t>(findWallMask(v));
+    f.type_boundary_edges = static_cast<uint8_t>(std::min(255, countTypeBoundaryEdges(v)));
+    f.obstacle_contact = findsObstacle(v);
+  }
+  int wallMask(Vertex v) const { return (*facts)[v.idx()].wall_mask; }
+  int typeBoundaryEdges(Vertex v) const { return (*facts)[v.idx()].type_boundary_edges; }
+  bool touchesObstacle(Vertex v) const { return (*facts)[v.idx()].obstacle_contact; }
   // The tolerance of a collapse of edge (a, b).
   double toleranceOf(Vertex a, Vertex b) const {
     return touchesObstacle(a) || touchesObstacle(b) ? tolerance.obstacle_m : tolerance.frontier_m;
@@ -276,9 +295,11 @@ template <class Mesh, class QuadricMap>
 struct MergeVertexData : SMS::Edge_collapse_visitor_base<Mesh> {
   QuadricMap* quadrics;
   std::vector<char>* removable;
+  const Constraints<Mesh>* constraints;
   VertexQuadric merged;
   char merged_removable = 1;
-  MergeVertexData(QuadricMap* q, std::vector<char>* r) : quadrics(q), removable(r) {}
+  MergeVertexData(QuadricMap* q, std::vector<char>* r, const Constraints<Mesh>* c)
+      : quadrics(q), removable(r), constraints(c) {}
   template <class Profile, class Point>
   void OnCollapsing(const Profile& profile, const boost::optional<Point>& placement) {
     if (!placement) return;
@@ -290,9 +311,14 @@ struct MergeVertexData : SMS::Edge_collapse_visitor_base<Mesh> {
     merged_removable = (*removable)[stays.idx()];
   }
   template <class Profile, class Vertex>
-  void OnCollapsed(const Profile&, const Vertex& kept) {
+  void OnCollapsed(const Profile& profile, const Vertex& kept) {
     (*quadrics)[kept] = merged;
     (*removable)[kept.idx()] = merged_removable;
+    // The faces around these changed: the kept vertex has both stars, the two across the edge lost
+    // a face each.
+    constraints->updateFacts(kept);
+    if (profile.left_face_exists()) constraints->updateFacts(profile.vL());
+    if (profile.right_face_exists()) constraints->updateFacts(profile.vR());
   }
 };
 
@@ -439,6 +465,7 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
   for (auto f : mesh->faces()) types_before.push_back(types[f]);  // faces are numbered 0..n-1
   absorbSmallRegions(tolerance.min_region_m2, mesh);
   std::vector<char> removable = removableVertices(*mesh, settled, types_before);
+  std::vector<typename Constraints<Mesh>::VertexFacts> facts(mesh->number_of_vertices());
   using Vertex = typename Mesh::Vertex_index;
   using QuadricMap = typename Mesh::template Property_map<Vertex, VertexQuadric>;
   QuadricMap quadrics = mesh->template add_property_map<Vertex, VertexQuadric>("v:quadric").first;
@@ -460,13 +487,15 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
       {cube.xmin(), cube.xmax(), cube.ymin(), cube.ymax(), cube.zmin(), cube.zmax()},
       tolerance,
       &frozen,
-      &removable};
+      &removable,
+      &facts};
+  for (auto v : mesh->vertices()) constraints.updateFacts(v);
   const int collapses = SMS::edge_collapse(
       *mesh, CostAboveTolerance(),
       CGAL::parameters::get_cost(QuadricCost<Mesh, QuadricMap>{&constraints, &quadrics})
           .get_placement(HalfedgePlacement<Mesh, QuadricMap>{&constraints, &quadrics})
           .filter(KeepFacesSound{1e-14})
-          .visitor(MergeVertexData<Mesh, QuadricMap>(&quadrics, &removable)));
+          .visitor(MergeVertexData<Mesh, QuadricMap>(&quadrics, &removable, &constraints)));
   mesh->remove_property_map(quadrics);
   mesh->collect_garbage();
   return collapses;
