@@ -66,7 +66,9 @@ Case measure(const std::string& name, const pe::WorldMap& map, const Eigen::Vect
   c.map_faces = map.size().faces;
   for (int r = 0; r < repeat; ++r) {
     const pe::PathPlanner planner(map);
-    const pe::PlanResult result = planner.plan(pe::PlanRequest{start});
+    pe::PlanRequest request;
+    request.start = start;
+    const pe::PlanResult result = planner.plan(request);
     c.geometry_ms = std::min(c.geometry_ms, planner.buildTimes().geometry_ms);
     c.points_ms = std::min(c.points_ms, planner.buildTimes().points_ms);
     c.tetrahedralize_ms = std::min(c.tetrahedralize_ms, planner.buildTimes().tetrahedralize_ms);
