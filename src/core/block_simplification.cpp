@@ -59,12 +59,12 @@ struct Constraints {
   }
   SimplifyTolerance tolerance;
   const std::vector<CGAL::Bbox_3>* frozen;
-  const std::vector<char>* removable;  // by vertex index: may this vertex collapse away?
 
   // What the policies ask of a vertex for every collapse they cost, by vertex index (kept up to
   // date by MergeVertexData: a collapse changes them only at the kept vertex and at the two across
   // the edge).
   struct VertexFacts {
+    bool removable = true;            // may collapse away (see removableVertices)
     uint8_t wall_mask = 0;            // findWallMask
     uint8_t type_boundary_edges = 0;  // countTypeBoundaryEdges, capped at 255
     bool obstacle_contact = false;    // findsObstacle
@@ -78,6 +78,7 @@ struct Constraints {
     }
     return false;
   }
+  // Recomputes all but `removable`, which belongs to the vertex's position.
   void updateFacts(Vertex v) const {
     VertexFacts& f = (*facts)[v.idx()];
     f.wall_mask = static_cast<uint8_t>(findWallMask(v));
@@ -109,7 +110,7 @@ struct Constraints {
   // straight (within the tolerance, or the boundary tolerance if larger, of the line from `kept` to
   // the curve's next vertex: a corner of the curve stays, or the region it bounds would shrink).
   bool mayCollapse(Vertex removed, Vertex kept, Halfedge h) const {
-    if (!(*removable)[removed.idx()]) return false;
+    if (!(*facts)[removed.idx()].removable) return false;
     if ((wallMask(removed) & ~wallMask(kept)) != 0) return false;
     const int boundary_edges = typeBoundaryEdges(removed);
     if (boundary_edges == 0) return true;
@@ -294,12 +295,10 @@ struct KeepFacesSound {
 template <class Mesh, class QuadricMap>
 struct MergeVertexData : SMS::Edge_collapse_visitor_base<Mesh> {
   QuadricMap* quadrics;
-  std::vector<char>* removable;
   const Constraints<Mesh>* constraints;
   VertexQuadric merged;
-  char merged_removable = 1;
-  MergeVertexData(QuadricMap* q, std::vector<char>* r, const Constraints<Mesh>* c)
-      : quadrics(q), removable(r), constraints(c) {}
+  bool merged_removable = true;
+  MergeVertexData(QuadricMap* q, const Constraints<Mesh>* c) : quadrics(q), constraints(c) {}
   template <class Profile, class Point>
   void OnCollapsing(const Profile& profile, const boost::optional<Point>& placement) {
     if (!placement) return;
@@ -308,12 +307,12 @@ struct MergeVertexData : SMS::Edge_collapse_visitor_base<Mesh> {
     merged.absorb((*quadrics)[profile.v0()], toVector(profile.p0()) - x);
     merged.absorb((*quadrics)[profile.v1()], toVector(profile.p1()) - x);
     const auto stays = *placement == profile.p0() ? profile.v0() : profile.v1();
-    merged_removable = (*removable)[stays.idx()];
+    merged_removable = (*constraints->facts)[stays.idx()].removable;
   }
   template <class Profile, class Vertex>
   void OnCollapsed(const Profile& profile, const Vertex& kept) {
     (*quadrics)[kept] = merged;
-    (*removable)[kept.idx()] = merged_removable;
+    (*constraints->facts)[kept.idx()].removable = merged_removable;
     // The faces around these changed: the kept vertex has both stars, the two across the edge lost
     // a face each.
     constraints->updateFacts(kept);
@@ -464,7 +463,7 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
   types_before.reserve(mesh->number_of_faces());
   for (auto f : mesh->faces()) types_before.push_back(types[f]);  // faces are numbered 0..n-1
   absorbSmallRegions(tolerance.min_region_m2, mesh);
-  std::vector<char> removable = removableVertices(*mesh, settled, types_before);
+  const std::vector<char> removable = removableVertices(*mesh, settled, types_before);
   std::vector<typename Constraints<Mesh>::VertexFacts> facts(mesh->number_of_vertices());
   using Vertex = typename Mesh::Vertex_index;
   using QuadricMap = typename Mesh::template Property_map<Vertex, VertexQuadric>;
@@ -487,15 +486,17 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
       {cube.xmin(), cube.xmax(), cube.ymin(), cube.ymax(), cube.zmin(), cube.zmax()},
       tolerance,
       &frozen,
-      &removable,
       &facts};
-  for (auto v : mesh->vertices()) constraints.updateFacts(v);
+  for (auto v : mesh->vertices()) {
+    constraints.updateFacts(v);
+    facts[v.idx()].removable = removable[v.idx()] != 0;
+  }
   const int collapses = SMS::edge_collapse(
       *mesh, CostAboveTolerance(),
       CGAL::parameters::get_cost(QuadricCost<Mesh, QuadricMap>{&constraints, &quadrics})
           .get_placement(HalfedgePlacement<Mesh, QuadricMap>{&constraints, &quadrics})
           .filter(KeepFacesSound{1e-14})
-          .visitor(MergeVertexData<Mesh, QuadricMap>(&quadrics, &removable, &constraints)));
+          .visitor(MergeVertexData<Mesh, QuadricMap>(&quadrics, &constraints)));
   mesh->remove_property_map(quadrics);
   mesh->collect_garbage();
   return collapses;

@@ -827,8 +827,9 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     };
     StageTimes scan_times;
     const SurfaceMesh scan = scanMesh(0, &scan_times);
+    // Its simplification counts as clipping; building and checking it, as validation.
     report.clip_ms += scan_times.simplify_ms;
-    report.validate_ms -= scan_times.simplify_ms;  // booked by the next lap too
+    report.validate_ms += clock.lapMs() - scan_times.simplify_ms;
     report.simplifications_dropped += scan_times.simplifications_dropped;
     const ScanTree scan_tree(faces(scan).first, faces(scan).second, scan);
     const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside_scan(
