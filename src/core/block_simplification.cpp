@@ -64,7 +64,7 @@ struct Constraints {
   // date by MergeVertexData: a collapse changes them only at the kept vertex and at the two across
   // the edge).
   struct VertexFacts {
-    bool removable = true;            // may collapse away (see removableVertices)
+    bool removable = true;            // may collapse away (see markRemovable)
     uint8_t wall_mask = 0;            // findWallMask
     uint8_t type_boundary_edges = 0;  // countTypeBoundaryEdges, capped at 255
     bool obstacle_contact = false;    // findsObstacle
@@ -416,19 +416,21 @@ Eigen::Vector3d toVector3d(const Point& p) {
 // rest was simplified when it was made; revisited, its collapses were refused again at every union.
 constexpr int kChangedRings = 2;
 
-// Which vertices may collapse away (by index): all, or (given `settled`) those within
-// kChangedRings edges of a vertex not at a settled point or of a face absorbSmallRegions retyped.
+// Marks which vertices may collapse away (VertexFacts::removable): all, or (given `settled`) those
+// within kChangedRings edges of a vertex not at a settled point or of a face absorbSmallRegions
+// retyped.
 template <class Mesh>
-std::vector<char> removableVertices(const Mesh& mesh, const std::vector<Kernel::Point_3>* settled,
-                                    const std::vector<uint8_t>& types_before) {
-  std::vector<char> removable(mesh.number_of_vertices(), settled == nullptr ? 1 : 0);
-  if (settled == nullptr) return removable;
+void markRemovable(const Mesh& mesh, const std::vector<Kernel::Point_3>* settled,
+                   const std::vector<uint8_t>& types_before,
+                   std::vector<typename Constraints<Mesh>::VertexFacts>* facts) {
+  for (auto& f : *facts) f.removable = settled == nullptr;
+  if (settled == nullptr) return;
   const auto types =
       mesh.template property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName).first;
   std::vector<typename Mesh::Vertex_index> ring, next;
   auto mark = [&](typename Mesh::Vertex_index v, std::vector<typename Mesh::Vertex_index>* to) {
-    if (removable[v.idx()]) return;
-    removable[v.idx()] = 1;
+    if ((*facts)[v.idx()].removable) return;
+    (*facts)[v.idx()].removable = true;
     to->push_back(v);
   };
   for (auto v : mesh.vertices()) {
@@ -445,7 +447,6 @@ std::vector<char> removableVertices(const Mesh& mesh, const std::vector<Kernel::
     }
     ring.swap(next);
   }
-  return removable;
 }
 
 }  // namespace
@@ -463,8 +464,8 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
   types_before.reserve(mesh->number_of_faces());
   for (auto f : mesh->faces()) types_before.push_back(types[f]);  // faces are numbered 0..n-1
   absorbSmallRegions(tolerance.min_region_m2, mesh);
-  const std::vector<char> removable = removableVertices(*mesh, settled, types_before);
   std::vector<typename Constraints<Mesh>::VertexFacts> facts(mesh->number_of_vertices());
+  markRemovable(*mesh, settled, types_before, &facts);
   using Vertex = typename Mesh::Vertex_index;
   using QuadricMap = typename Mesh::template Property_map<Vertex, VertexQuadric>;
   QuadricMap quadrics = mesh->template add_property_map<Vertex, VertexQuadric>("v:quadric").first;
@@ -487,10 +488,7 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
       tolerance,
       &frozen,
       &facts};
-  for (auto v : mesh->vertices()) {
-    constraints.updateFacts(v);
-    facts[v.idx()].removable = removable[v.idx()] != 0;
-  }
+  for (auto v : mesh->vertices()) constraints.updateFacts(v);
   const int collapses = SMS::edge_collapse(
       *mesh, CostAboveTolerance(),
       CGAL::parameters::get_cost(QuadricCost<Mesh, QuadricMap>{&constraints, &quadrics})
