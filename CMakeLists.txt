@@ -35,6 +35,7 @@ include_directories(include)
 # ---- ROS-free core: Eigen, CGAL, libpng; never ROS ------------------------------------------------
 add_library(${PROJECT_NAME}_core
   src/core/block_simplification.cpp
+  src/core/box_clipping.cpp
   src/core/contribution.cpp
   src/core/depth_image.cpp
   src/core/depth_refit.cpp
@@ -128,6 +129,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_tum_frames.cpp
     test/core/test_rounding_repair.cpp
     test/core/test_block_simplification.cpp
+    test/core/test_box_clipping.cpp
     test/core/test_triangle_crossing.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp

@@ -1,6 +1,7 @@
 #include "polyhedral_exploration/core/world_map.h"
 
 #include "polyhedral_exploration/core/block_simplification.h"
+#include "polyhedral_exploration/core/box_clipping.h"
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/core/triangle_crossing.h"
@@ -133,51 +134,93 @@ To convertMesh(const From& from) {
 // addresses; the re-simplification breaks ties by index; so without this the same scans give maps
 // that differ from process to process. (A rarer dependence stays inside the corefinement: on some
 // memory layouts it triangulates identical operands differently.)
-SurfaceMesh canonicalMesh(const SurfaceMesh& mesh) {
-  std::vector<Vertex> order(mesh.vertices().begin(), mesh.vertices().end());
-  std::sort(order.begin(), order.end(), [&mesh](Vertex a, Vertex b) {
-    const auto &p = mesh.point(a), &q = mesh.point(b);
+struct CanonicalTriangle {
+  std::array<uint32_t, 3> corners;
+  uint8_t type;
+};
+
+// The mesh of `points` and `triangles` (corners index `points`) in canonical order. Throws
+// Rejected if they do not form a manifold mesh.
+SurfaceMesh canonicalMesh(const std::vector<Kernel::Point_3>& points,
+                          std::vector<CanonicalTriangle> triangles) {
+  std::vector<uint32_t> order(points.size());
+  for (size_t k = 0; k < order.size(); ++k) order[k] = static_cast<uint32_t>(k);
+  std::sort(order.begin(), order.end(), [&points](uint32_t a, uint32_t b) {
+    const auto &p = points[a], &q = points[b];
     if (p.x() != q.x()) return p.x() < q.x();
     if (p.y() != q.y()) return p.y() < q.y();
     if (p.z() != q.z()) return p.z() < q.z();
     return a < b;  // coincident vertices (a degenerate mesh, rejected later anyway)
   });
-  std::vector<uint32_t> number(mesh.number_of_vertices() + mesh.number_of_removed_vertices());
-  for (size_t k = 0; k < order.size(); ++k) number[order[k].idx()] = static_cast<uint32_t>(k);
-  struct Triangle {
-    std::array<uint32_t, 3> corners;
-    uint8_t type;
-  };
-  std::vector<Triangle> triangles;
-  triangles.reserve(mesh.number_of_faces());
-  const auto types = mesh.property_map<Face, uint8_t>(kFaceTypePropertyName);
-  for (Face f : mesh.faces()) {
-    Triangle t{{0, 0, 0}, types.second ? types.first[f] : uint8_t(0)};
-    int i = 0;
-    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
-      if (i < 3) t.corners[i] = number[v.idx()];
-      ++i;
-    }
-    if (i != 3) throw Rejected("the result has a face that is not a triangle");
+  std::vector<uint32_t> number(points.size());
+  for (size_t k = 0; k < order.size(); ++k) number[order[k]] = static_cast<uint32_t>(k);
+  for (CanonicalTriangle& t : triangles) {
+    for (uint32_t& corner : t.corners) corner = number[corner];
     std::rotate(t.corners.begin(), std::min_element(t.corners.begin(), t.corners.end()),
                 t.corners.end());
-    triangles.push_back(t);
   }
-  std::sort(triangles.begin(), triangles.end(),
-            [](const Triangle& a, const Triangle& b) { return a.corners < b.corners; });
+  std::sort(
+      triangles.begin(), triangles.end(),
+      [](const CanonicalTriangle& a, const CanonicalTriangle& b) { return a.corners < b.corners; });
   SurfaceMesh canonical;
   canonical.reserve(static_cast<SurfaceMesh::size_type>(order.size()),
-                    static_cast<SurfaceMesh::size_type>(mesh.number_of_edges()),
+                    static_cast<SurfaceMesh::size_type>(3 * triangles.size() / 2),
                     static_cast<SurfaceMesh::size_type>(triangles.size()));
-  for (Vertex v : order) canonical.add_vertex(mesh.point(v));
+  for (uint32_t v : order) canonical.add_vertex(points[v]);
   auto canonical_types = typesOf(canonical);
-  for (const Triangle& t : triangles) {
+  for (const CanonicalTriangle& t : triangles) {
     const Face f =
         canonical.add_face(Vertex(t.corners[0]), Vertex(t.corners[1]), Vertex(t.corners[2]));
     if (f == SurfaceMesh::null_face()) throw Rejected("the result is not a manifold mesh");
     canonical_types[f] = t.type;
   }
   return canonical;
+}
+
+// `mesh` rebuilt in an order that depends only on its geometry: vertices sorted by their
+// coordinates, faces (each from its lowest vertex, orientation kept) by their vertices. A
+// corefinement numbers its output in the order it meets the intersections, which follows heap
+// addresses; the re-simplification breaks ties by index; so without this the same scans give maps
+// that differ from process to process. (A rarer dependence stays inside the corefinement: on some
+// memory layouts it triangulates identical operands differently.)
+SurfaceMesh canonicalMesh(const SurfaceMesh& mesh) {
+  std::vector<Kernel::Point_3> points;
+  points.reserve(mesh.number_of_vertices());
+  std::vector<uint32_t> number(mesh.number_of_vertices() + mesh.number_of_removed_vertices());
+  for (Vertex v : mesh.vertices()) {
+    number[v.idx()] = static_cast<uint32_t>(points.size());
+    points.push_back(mesh.point(v));
+  }
+  std::vector<CanonicalTriangle> triangles;
+  triangles.reserve(mesh.number_of_faces());
+  const auto types = mesh.property_map<Face, uint8_t>(kFaceTypePropertyName);
+  for (Face f : mesh.faces()) {
+    CanonicalTriangle t{{0, 0, 0}, types.second ? types.first[f] : uint8_t(0)};
+    int i = 0;
+    for (Vertex v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      if (i < 3) t.corners[i] = number[v.idx()];
+      ++i;
+    }
+    if (i != 3) throw Rejected("the result has a face that is not a triangle");
+    triangles.push_back(t);
+  }
+  return canonicalMesh(points, std::move(triangles));
+}
+
+// The same for a polyhedron.
+SurfaceMesh canonicalMesh(const Polyhedron& polyhedron) {
+  std::vector<Kernel::Point_3> points;
+  points.reserve(polyhedron.vertices.size());
+  for (const auto& v : polyhedron.vertices) points.emplace_back(v.x(), v.y(), v.z());
+  std::vector<CanonicalTriangle> triangles;
+  triangles.reserve(polyhedron.faces.size());
+  for (int f = 0; f < polyhedron.faceCount(); ++f) {
+    const auto& face = polyhedron.faces[f];
+    triangles.push_back({{static_cast<uint32_t>(face[0]), static_cast<uint32_t>(face[1]),
+                          static_cast<uint32_t>(face[2])},
+                         static_cast<uint8_t>(polyhedron.face_types[f])});
+  }
+  return canonicalMesh(points, std::move(triangles));
 }
 
 // Snaps the vertices of block walls exactly onto the wall planes (rounded intersection points may
@@ -383,6 +426,7 @@ struct StageTimes {
   int frozen_regions = 0;  // places where the simplification was held back to keep the block valid
   int exact_operations = 0;  // operations redone with exact constructions
   int rounding_repairs = 0;  // rounded exact results whose crossings were pushed apart
+  int clip_fallbacks = 0;    // pieces cut by the corefinement because clipToBox could not
 };
 
 template <class Mesh>
@@ -474,6 +518,17 @@ SurfaceMesh simplifiedScan(const SurfaceMesh& scan, const SimplifyTolerance& tol
   return simplified;
 }
 
+// The points of both meshes, sorted (see Origin::settled).
+std::vector<Kernel::Point_3> pointsOf(const SurfaceMesh& a, const SurfaceMesh& b) {
+  std::vector<Kernel::Point_3> points;
+  points.reserve(a.number_of_vertices() + b.number_of_vertices());
+  for (const SurfaceMesh* mesh : {&a, &b}) {
+    for (auto v : mesh->vertices()) points.push_back(mesh->point(v));
+  }
+  std::sort(points.begin(), points.end());
+  return points;
+}
+
 // a op b with face types, simplified within `tolerance` (0: not simplified), as a valid block.
 // Double precision first; if its rounded intersection points leave the result invalid, the
 // operation is redone with exact constructions, rounded, repaired where rounding broke it, checked
@@ -486,12 +541,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
   StageClock clock;
   std::string reason;
   // The operands were simplified before: only the result's new parts are (see simplifyBlockMesh).
-  std::vector<Kernel::Point_3> settled;
-  settled.reserve(a_in.number_of_vertices() + b_in.number_of_vertices());
-  for (const SurfaceMesh* operand : {&a_in, &b_in}) {
-    for (auto v : operand->vertices()) settled.push_back(operand->point(v));
-  }
-  std::sort(settled.begin(), settled.end());
+  const std::vector<Kernel::Point_3> settled = pointsOf(a_in, b_in);
   // A block unioned with its piece (a valid block) keeps most of its faces.
   const Origin origin{&settled, op == BooleanOperation::kUnion ? &a_in : nullptr};
   try {
@@ -570,6 +620,47 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     throw Rejected(std::string(operation) + ": " + reason +
                    "; exact retry failed: " + error.what());
   }
+}
+
+// The scan's share of the block (scan and cube intersected), simplified within `tolerance` and
+// checked like the result of every operation. Cut by clipToBox; where that leaves a case to the
+// corefinement, or its piece is not a valid block, by booleanWithTypes. Throws Rejected as that.
+SurfaceMesh clipToBlock(const SurfaceMesh& scan, const Polyhedron& scan_faces, const BlockKey& key,
+                        double block_size, const SimplifyTolerance& tolerance, StageTimes* times) {
+  const auto cube = cubeOf(key, block_size);
+  const SurfaceMesh cube_mesh = cubeMesh(key, block_size);
+  StageClock clock;
+  Polyhedron cut;
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(cube.xmin(), cube.ymin(), cube.zmin()),
+                                Eigen::Vector3d(cube.xmax(), cube.ymax(), cube.zmax()));
+  if (clipToBox(scan_faces, box, FaceType::kBlockBoundary, &cut)) {
+    SurfaceMesh piece;
+    bool built = true;
+    try {
+      if (!cut.faces.empty()) piece = canonicalMesh(cut);
+    } catch (const Rejected&) {
+      built = false;  // not a manifold mesh: the cut points' rounding pinched it
+    }
+    times->boolean_ms += clock.lapMs();
+    if (built && piece.is_empty()) return piece;
+    if (built && findDefect(piece, Checks::kTopology).reason.empty()) {
+      times->validate_ms += clock.lapMs();
+      // As after the corefinement: the cube's corners and the scan's vertices are settled.
+      const std::vector<Kernel::Point_3> settled = pointsOf(scan, cube_mesh);
+      const Origin origin{&settled, nullptr};
+      SurfaceMesh simplified;
+      const Defect first = simplifyAndCheck(piece, cube, tolerance, {}, origin, times, &simplified);
+      if (first.reason.empty()) return simplified;
+      clock.lapMs();
+      const bool valid = findDefect(piece).reason.empty();
+      times->validate_ms += clock.lapMs();
+      if (valid) return simplifyValidBlock(piece, cube, tolerance, origin, times, &first);
+    }
+    times->validate_ms += clock.lapMs();
+  }
+  ++times->clip_fallbacks;
+  return booleanWithTypes(scan, cube_mesh, BooleanOperation::kIntersection, key, block_size,
+                          tolerance, times);
 }
 
 // Per vertex of `scan`: 1 if it is a corner of a face of `type`.
@@ -831,6 +922,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     report.clip_ms += scan_times.simplify_ms;
     report.validate_ms += clock.lapMs() - scan_times.simplify_ms;
     report.simplifications_dropped += scan_times.simplifications_dropped;
+    const Polyhedron scan_faces = toPolyhedron(scan);  // what clipToBox cuts
     const ScanTree scan_tree(faces(scan).first, faces(scan).second, scan);
     const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside_scan(
         scan_tree);
@@ -888,10 +980,13 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               if (!crossed) {
                 piece = cubeMesh(key, size);
               } else {
-                const SurfaceMesh perturbed = attempt == 0 ? scan : scanMesh(attempt, &clip);
-                piece =
-                    booleanWithTypes(perturbed, cubeMesh(key, size),
-                                     BooleanOperation::kIntersection, key, size, tolerance, &clip);
+                if (attempt == 0) {
+                  piece = clipToBlock(scan, scan_faces, key, size, tolerance, &clip);
+                } else {
+                  const SurfaceMesh perturbed = scanMesh(attempt, &clip);
+                  piece =
+                      clipToBlock(perturbed, toPolyhedron(perturbed), key, size, tolerance, &clip);
+                }
               }
               report.clip_ms += clip.boolean_ms + clip.simplify_ms;
               report.validate_ms += clip.validate_ms;
@@ -907,6 +1002,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               report.frozen_regions += clip.frozen_regions + merge.frozen_regions;
               report.exact_operations += clip.exact_operations + merge.exact_operations;
               report.rounding_repairs += clip.rounding_repairs + merge.rounding_repairs;
+              report.clip_fallbacks += clip.clip_fallbacks;
               report.union_ms += merge.boolean_ms;
               report.simplify_ms += merge.simplify_ms;
               report.validate_ms += merge.validate_ms;

@@ -185,6 +185,7 @@ int run(const Arguments& args) {
           .field("frozen_regions", report.frozen_regions)
           .field("exact_operations", report.exact_operations)
           .field("rounding_repairs", report.rounding_repairs)
+          .field("clip_fallbacks", report.clip_fallbacks)
           .field("union_status", frame_report.status);
       char detail[96];
       if (frame_report.scanned) {

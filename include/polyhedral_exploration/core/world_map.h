@@ -10,7 +10,8 @@
 //
 // integrate(scan) first settles the scan's vertices that agree with the map into it
 // (WorldMapConfig::settle_depth) and simplifies the scan as the blocks are, then, for every block
-// the scan reaches and says something new about: intersects the scan with the block's cube, unions
+// the scan reaches and says something new about: intersects the scan with the block's cube
+// (clipToBox, box_clipping.h; the corefinement where that leaves a case to it), unions
 // the piece into the block with PMP::corefine_and_compute_union (types carried by a corefinement
 // visitor: sub-faces inherit their parent's type, copies keep theirs; where faces of the two
 // operands coincide, obstacle beats frontier, and free space through a wall beats both),
@@ -122,6 +123,7 @@ struct IntegrationReport {
   int frozen_regions = 0;           // places the re-simplification left alone to keep blocks valid
   int exact_operations = 0;         // booleans redone with exact constructions
   int rounding_repairs = 0;         // of them, rounded results whose crossings were pushed apart
+  int clip_fallbacks = 0;           // scan pieces cut by the corefinement where clipToBox could not
   double settle_ms = 0.0;           // moving the scan's vertices that agree with the map into it
   double clip_ms = 0.0;             // the scan simplified once, and its pieces per block
   double union_ms = 0.0;            // corefinement unions
