@@ -212,11 +212,20 @@ struct KeepFacesSound {
     thread_local std::vector<Triangle> changed;
     thread_local std::vector<CGAL::Bbox_3> changed_boxes;
     thread_local std::vector<std::array<int, 3>> changed_ids;
-    thread_local std::vector<FaceIndex> old_faces, nearby;
+    thread_local std::vector<FaceIndex> nearby;
+    // Faces already met in this call (the moved ends' own faces, then the nearby ones): marked
+    // with the call's number, by face index.
+    thread_local std::vector<uint32_t> met;
+    thread_local uint32_t call = 0;
+    const size_t face_indices = mesh.number_of_faces() + mesh.number_of_removed_faces();
+    if (met.size() < face_indices) met.resize(face_indices, 0);
+    if (++call == 0) {
+      std::fill(met.begin(), met.end(), 0);
+      call = 1;
+    }
     changed.clear();
     changed_boxes.clear();
     changed_ids.clear();
-    old_faces.clear();
     nearby.clear();
     // Only the faces of an end that moves change shape: a half-edge collapse leaves the other end
     // where it is, and its faces as they are (but for the two that vanish with the edge).
@@ -224,7 +233,7 @@ struct KeepFacesSound {
       if (mesh.point(moved) == *placement) continue;
       for (const auto h : CGAL::halfedges_around_target(moved, mesh)) {
         if (mesh.is_border(h)) continue;
-        old_faces.push_back(mesh.face(h));
+        met[mesh.face(h).idx()] = call;
         const auto a = mesh.source(h), b = mesh.target(mesh.next(h));  // face (a, moved, b)
         if (a == v0 || a == v1 || b == v0 || b == v1) continue;        // vanishes with the edge
         const auto pa = mesh.point(a), pm = mesh.point(moved), pb = mesh.point(b);
@@ -252,13 +261,12 @@ struct KeepFacesSound {
     for (const auto moved : {v0, v1}) {
       for (const auto ring : CGAL::vertices_around_target(mesh.halfedge(moved), mesh)) {
         for (const auto f : CGAL::faces_around_target(mesh.halfedge(ring), mesh)) {
-          if (f != Profile::Triangle_mesh::null_face()) nearby.push_back(f);
+          if (f == Profile::Triangle_mesh::null_face() || met[f.idx()] == call) continue;
+          met[f.idx()] = call;
+          nearby.push_back(f);
         }
       }
     }
-    std::sort(nearby.begin(), nearby.end());
-    nearby.erase(std::unique(nearby.begin(), nearby.end()), nearby.end());
-    std::sort(old_faces.begin(), old_faces.end());
     // Pairs whose boxes are apart cannot cross (the exact tests are the filter's cost).
     for (size_t i = 0; i < changed.size(); ++i) {
       for (size_t j = i + 1; j < changed.size(); ++j) {
@@ -270,7 +278,6 @@ struct KeepFacesSound {
       }
     }
     for (const auto f : nearby) {
-      if (std::binary_search(old_faces.begin(), old_faces.end(), f)) continue;
       int ids[3], k = 0;
       K::Point_3 corners[3];
       for (const auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
