@@ -447,7 +447,7 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   ScanOptions build_map_defaults;  // the scan configuration of build_map and the mapper nodelet
   build_map_defaults.finishForMap();
   MappingPipeline pipeline(build_map_defaults.config, WorldMap());
-  int keyframes = 0, repairs = 0;
+  int keyframes = 0, repairs = 0, pieces = 0, clip_fallbacks = 0;
   for (size_t i = 0; i < sequence.frames.size(); ++i) {
     const TumFrame& frame = sequence.frames[i];
     DepthImage depth;
@@ -466,9 +466,18 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
         << "frame " << i << ": now a known view";
     keyframes += report.integration.keyframe ? 1 : 0;
     repairs += report.integration.rounding_repairs;
+    pieces += report.integration.blocks_changed;
+    clip_fallbacks += report.integration.clip_fallbacks;
   }
-  std::printf("%d keyframes, %d rounded unions repaired\n", keyframes, repairs);
+  std::printf(
+      "%d keyframes, %d rounded unions repaired, %d of %d block pieces cut by the "
+      "corefinement\n",
+      keyframes, repairs, clip_fallbacks, pieces);
   EXPECT_GE(keyframes, 12);
+  // The scans are cut into their block pieces by clipToBox, not by the corefinement it falls back
+  // to (0 of ~90 pieces today; a clipper that always gave up would leave the map as it is, only
+  // slower).
+  EXPECT_LE(clip_fallbacks * 20, pieces);
   expectValidBlocks(pipeline.map());
   EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
 }
