@@ -34,10 +34,6 @@ struct Fail {
   const char* why;
 };
 
-uint64_t edgeKey(int a, int b) {
-  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
-
 // Clips `mesh` (in place) to the half-space where sign * (x[axis] - plane) <= 0 and caps the cut.
 class HalfSpaceClip {
  public:
@@ -93,7 +89,7 @@ class HalfSpaceClip {
   // end, so both faces of the edge get the same point), exactly on the plane.
   int cutPoint(int a, int b, Polyhedron* mesh) {
     if (a > b) std::swap(a, b);
-    const auto inserted = cut_points_.emplace(edgeKey(a, b), -1);
+    const auto inserted = cut_points_.emplace(directedEdgeKey(a, b), -1);
     if (!inserted.second) return inserted.first->second;
     const double t = distance_[a] / (distance_[a] - distance_[b]);
     Eigen::Vector3d p = mesh->vertices[a] + t * (mesh->vertices[b] - mesh->vertices[a]);
@@ -154,7 +150,8 @@ class HalfSpaceClip {
     };
     for (const auto& face : mesh->faces) {
       for (int k = 0; k < 3; ++k) {
-        if (onPlane(face, k) && !directed.insert(edgeKey(face[k], face[(k + 1) % 3])).second)
+        if (onPlane(face, k) &&
+            !directed.insert(directedEdgeKey(face[k], face[(k + 1) % 3])).second)
           throw Fail{"the solid has a repeated edge"};
       }
     }
@@ -162,7 +159,8 @@ class HalfSpaceClip {
     for (const auto& face : mesh->faces) {
       for (int k = 0; k < 3; ++k) {
         const int a = face[k], b = face[(k + 1) % 3];
-        if (onPlane(face, k) && directed.count(edgeKey(b, a)) == 0) border.emplace_back(a, b);
+        if (onPlane(face, k) && directed.count(directedEdgeKey(b, a)) == 0)
+          border.emplace_back(a, b);
       }
     }
     if (border.empty()) return;
@@ -229,17 +227,17 @@ class HalfSpaceClip {
       mesh->faces.push_back({a, b, c});
       mesh->face_types.push_back(cap_type_);
       for (const auto& e : {std::make_pair(a, b), std::make_pair(b, c), std::make_pair(c, a)})
-        cap_edges.insert(edgeKey(e.first, e.second));
+        cap_edges.insert(directedEdgeKey(e.first, e.second));
     }
     // Closed: every border edge met by the cap, the other way round; the cap's own outline is
     // exactly that.
     size_t outline = 0;
     for (uint64_t e : cap_edges) {
       const int a = static_cast<int>(e >> 32), b = static_cast<int>(e & 0xffffffffu);
-      if (cap_edges.count(edgeKey(b, a)) == 0) ++outline;
+      if (cap_edges.count(directedEdgeKey(b, a)) == 0) ++outline;
     }
     for (const auto& edge : border) {
-      if (cap_edges.count(edgeKey(edge.second, edge.first)) == 0)
+      if (cap_edges.count(directedEdgeKey(edge.second, edge.first)) == 0)
         throw Fail{"the cap does not close the cut"};
     }
     if (outline != border.size()) throw Fail{"the cap does not close the cut"};

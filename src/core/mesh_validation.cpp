@@ -16,10 +16,6 @@ namespace {
 using Kernel = CGAL::Exact_predicates_inexact_constructions_kernel;
 using SurfaceMesh = CGAL::Surface_mesh<Kernel::Point_3>;
 
-inline uint64_t edgeKey(int a, int b) {
-  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
-}
-
 }  // namespace
 
 std::string MeshValidity::describe() const {
@@ -62,7 +58,7 @@ MeshValidity validateMesh(const Polyhedron& mesh, bool check_self_intersections)
     }
     six_volume += p0.dot(p1.cross(p2));
     for (int i = 0; i < 3; ++i) {
-      ++directed[edgeKey(face[i], face[(i + 1) % 3])];
+      ++directed[directedEdgeKey(face[i], face[(i + 1) % 3])];
       ++faces_at[face[i]];
     }
   }
@@ -71,7 +67,7 @@ MeshValidity validateMesh(const Polyhedron& mesh, bool check_self_intersections)
   for (const auto& entry : directed) {
     const int a = static_cast<int>(entry.first >> 32),
               b = static_cast<int>(entry.first & 0xffffffffu);
-    const auto reverse = directed.find(edgeKey(b, a));
+    const auto reverse = directed.find(directedEdgeKey(b, a));
     const int back = reverse == directed.end() ? 0 : reverse->second;
     if (entry.second > 1) ++validity.nonmanifold_edges;
     if (back == 0) ++validity.boundary_edges;

@@ -3,6 +3,7 @@
 #pragma once
 
 #include <array>
+#include <cstdint>
 #include <vector>
 
 #include <Eigen/Core>
@@ -15,6 +16,12 @@ namespace polyhedral_exploration {
 
 // An indexed triangle mesh with a type per face. Faces are counter-clockwise seen from outside
 // (normals point out of the free space). Coordinates in metres, in the frame the producer names.
+// A key for the directed edge (a, b) between vertices a and b of a polyhedron (for hash sets and
+// maps of edges).
+inline uint64_t directedEdgeKey(int a, int b) {
+  return (static_cast<uint64_t>(static_cast<uint32_t>(a)) << 32) | static_cast<uint32_t>(b);
+}
+
 struct Polyhedron {
   std::vector<Eigen::Vector3d> vertices;
   std::vector<std::array<int, 3>> faces;
