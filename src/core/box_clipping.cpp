@@ -55,10 +55,13 @@ class HalfSpaceClip {
  private:
   enum Side : uint8_t { kIn, kOn, kOut };
 
-  // Sides of the vertices; vertices within a nanometre of the plane are put onto it exactly.
+  // Which side of the plane vertex v is on: that of its signed distance (0 on the plane).
+  Side side(int v) const { return distance_[v] < 0.0 ? kIn : (distance_[v] > 0.0 ? kOut : kOn); }
+
+  // Signed distances of the vertices; vertices within a nanometre of the plane are put onto it
+  // exactly (distance 0).
   void classify(Polyhedron* mesh) {
     const double tolerance = 1e-9 * std::max(1.0, std::abs(plane_));
-    side_.assign(mesh->vertices.size(), kIn);
     distance_.assign(mesh->vertices.size(), 0.0);
     std::vector<uint8_t> used(mesh->vertices.size(), 0);
     for (const auto& face : mesh->faces) {
@@ -68,19 +71,16 @@ class HalfSpaceClip {
     for (size_t i = 0; i < mesh->vertices.size(); ++i) {
       if (!used[i]) continue;
       const double d = sign_ * (mesh->vertices[i][axis_] - plane_);
-      distance_[i] = d;
       if (std::abs(d) <= tolerance) {
-        side_[i] = kOn;
         mesh->vertices[i][axis_] = plane_;
-        distance_[i] = 0.0;
-      } else {
-        side_[i] = d < 0.0 ? kIn : kOut;
-        any_in_ = any_in_ || d < 0.0;
-        any_out_ = any_out_ || d > 0.0;
+        continue;
       }
+      distance_[i] = d;
+      any_in_ = any_in_ || d < 0.0;
+      any_out_ = any_out_ || d > 0.0;
     }
     for (const auto& face : mesh->faces) {
-      if (side_[face[0]] == kOn && side_[face[1]] == kOn && side_[face[2]] == kOn)
+      if (side(face[0]) == kOn && side(face[1]) == kOn && side(face[2]) == kOn)
         throw Fail{"a face lies in a wall plane"};
     }
   }
@@ -96,7 +96,6 @@ class HalfSpaceClip {
     p[axis_] = plane_;
     inserted.first->second = static_cast<int>(mesh->vertices.size());
     mesh->vertices.push_back(p);
-    side_.push_back(kOn);
     distance_.push_back(0.0);
     return inserted.first->second;
   }
@@ -113,8 +112,8 @@ class HalfSpaceClip {
       const auto& face = mesh->faces[f];
       bool in = false, out = false;
       for (int v : face) {
-        in = in || side_[v] == kIn;
-        out = out || side_[v] == kOut;
+        in = in || side(v) == kIn;
+        out = out || side(v) == kOut;
       }
       if (!out) {
         faces.push_back(face);
@@ -125,8 +124,8 @@ class HalfSpaceClip {
       int polygon[4], corners = 0;
       for (int k = 0; k < 3; ++k) {
         const int a = face[k], b = face[(k + 1) % 3];
-        if (side_[a] != kOut) polygon[corners++] = a;
-        if ((side_[a] == kIn && side_[b] == kOut) || (side_[a] == kOut && side_[b] == kIn))
+        if (side(a) != kOut) polygon[corners++] = a;
+        if ((side(a) == kIn && side(b) == kOut) || (side(a) == kOut && side(b) == kIn))
           polygon[corners++] = cutPoint(a, b, mesh);
       }
       for (int k = 1; k + 1 < corners; ++k) {
@@ -146,7 +145,7 @@ class HalfSpaceClip {
     // vertices on the plane; only the edges of faces with two corners on it are looked at.
     std::unordered_set<uint64_t> directed;
     auto onPlane = [this](const std::array<int, 3>& face, int k) {
-      return side_[face[k]] == kOn && side_[face[(k + 1) % 3]] == kOn;
+      return side(face[k]) == kOn && side(face[(k + 1) % 3]) == kOn;
     };
     for (const auto& face : mesh->faces) {
       for (int k = 0; k < 3; ++k) {
@@ -247,8 +246,7 @@ class HalfSpaceClip {
   double plane_;
   int sign_;
   FaceType cap_type_;
-  std::vector<uint8_t> side_;
-  std::vector<double> distance_;  // signed, positive beyond the plane
+  std::vector<double> distance_;  // signed, positive beyond the plane, 0 on it
   bool any_in_ = false, any_out_ = false;
   std::unordered_map<uint64_t, int> cut_points_;
 };

@@ -498,6 +498,23 @@ SurfaceMesh simplifyValidBlock(const SurfaceMesh& valid, const Kernel::Iso_cuboi
   return valid;
 }
 
+// `result` of an operation (closed, manifold, no degenerate face: the caller checked) simplified
+// within `tolerance` into a valid block. The full check runs on the simplified mesh; only when that
+// fails is `result` itself checked, to tell a simplification that broke the block (redone with
+// frozen places) from a result that is broken: false then, with the reason.
+bool simplifyIntoBlock(const SurfaceMesh& result, const Kernel::Iso_cuboid_3& cube,
+                       const SimplifyTolerance& tolerance, const Origin& origin, StageTimes* times,
+                       SurfaceMesh* block, std::string* reason) {
+  const Defect first = simplifyAndCheck(result, cube, tolerance, {}, origin, times, block);
+  if (first.reason.empty()) return true;
+  StageClock clock;  // simplifyAndCheck booked its own time
+  *reason = findDefect(result, Checks::kAll, origin.unchanged).reason;
+  times->validate_ms += clock.lapMs();
+  if (!reason->empty()) return false;
+  *block = simplifyValidBlock(result, cube, tolerance, origin, times, &first);
+  return true;
+}
+
 // The scan simplified as the blocks are (within `tolerance`; it lies on no block wall), if that
 // leaves it valid, else the scan as it is. Its pieces are cut from the simplified scan: simplifying
 // only each piece simplified the scan over again in every block it reaches. (On the shipped frames,
@@ -559,17 +576,10 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
         resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
-        // The full check (self-intersections, orientation) runs on the simplified result; the
-        // unsimplified one is checked only when that fails, to tell a corefinement that rounding
-        // broke (redone exactly) from a simplification that broke the block (redone with frozen
-        // places).
-        SurfaceMesh simplified;
-        const Defect first = simplifyAndCheck(out, cube, tolerance, {}, origin, times, &simplified);
-        if (first.reason.empty()) return simplified;
-        clock.lapMs();  // simplifyAndCheck booked its own time
-        reason = findDefect(out, Checks::kAll, origin.unchanged).reason;
-        times->validate_ms += clock.lapMs();
-        if (reason.empty()) return simplifyValidBlock(out, cube, tolerance, origin, times, &first);
+        // A broken result is one that rounding broke: redone exactly below.
+        SurfaceMesh block;
+        if (simplifyIntoBlock(out, cube, tolerance, origin, times, &block, &reason)) return block;
+        clock.lapMs();  // simplifyIntoBlock booked its own time
       }
     } else {
       reason = "the corefinement could not build a manifold result";
@@ -647,14 +657,12 @@ SurfaceMesh clipToBlock(const SurfaceMesh& scan, const Polyhedron& scan_faces, c
       times->validate_ms += clock.lapMs();
       // As after the corefinement: the cube's corners and the scan's vertices are settled.
       const std::vector<Kernel::Point_3> settled = pointsOf(scan, cube_mesh);
-      const Origin origin{&settled, nullptr};
-      SurfaceMesh simplified;
-      const Defect first = simplifyAndCheck(piece, cube, tolerance, {}, origin, times, &simplified);
-      if (first.reason.empty()) return simplified;
-      clock.lapMs();
-      const bool valid = findDefect(piece).reason.empty();
-      times->validate_ms += clock.lapMs();
-      if (valid) return simplifyValidBlock(piece, cube, tolerance, origin, times, &first);
+      SurfaceMesh block;
+      std::string reason;
+      if (simplifyIntoBlock(piece, cube, tolerance, Origin{&settled, nullptr}, times, &block,
+                            &reason))
+        return block;
+      clock.lapMs();  // simplifyIntoBlock booked its own time
     }
     times->validate_ms += clock.lapMs();
   }
