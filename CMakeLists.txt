@@ -60,6 +60,7 @@ add_library(${PROJECT_NAME}_core
   src/core/triangle_crossing.cpp
   src/core/tum_dataset.cpp
   src/core/typed_surface_mesh.cpp
+  src/core/vertex_welding.cpp
   src/core/world_map.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen CGAL::CGAL PNG::PNG)
@@ -131,6 +132,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_block_simplification.cpp
     test/core/test_box_clipping.cpp
     test/core/test_triangle_crossing.cpp
+    test/core/test_vertex_welding.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
   )

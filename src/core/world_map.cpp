@@ -5,6 +5,7 @@
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/core/triangle_crossing.h"
+#include "polyhedral_exploration/core/vertex_welding.h"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
 #include <CGAL/AABB_traits.h>
@@ -671,6 +672,51 @@ SurfaceMesh clipToBlock(const SurfaceMesh& scan, const Polyhedron& scan_faces, c
                           tolerance, times);
 }
 
+// `block` (valid) with its clusters of vertices under kWeldEdgeM apart welded (vertex_welding.h)
+// where the welded block stays valid (checked where it changed): all at once, else one cluster
+// after another, each kept if the block stays valid with it.
+SurfaceMesh weldedBlock(SurfaceMesh block, const BlockKey& key, double block_size,
+                        IntegrationReport* report) {
+  const Polyhedron faces = toPolyhedron(block);
+  if (!(shortestEdge(faces) < kWeldEdgeM)) return block;
+  const auto cube = cubeOf(key, block_size);
+  const Eigen::AlignedBox3d walls(Eigen::Vector3d(cube.xmin(), cube.ymin(), cube.zmin()),
+                                  Eigen::Vector3d(cube.xmax(), cube.ymax(), cube.zmax()));
+  int unweldable = 0;
+  const std::vector<WeldCluster> clusters = findWeldClusters(walls, kWeldEdgeM, faces, &unweldable);
+  report->welds_refused += unweldable;
+  // The block with `chosen` welded, if valid.
+  auto tryWeld = [&](const std::vector<WeldCluster>& chosen, SurfaceMesh* welded) {
+    Polyhedron candidate = faces;
+    weldClusters(chosen, &candidate);
+    try {
+      *welded = canonicalMesh(candidate);
+    } catch (const Rejected&) {
+      return false;  // the welded faces do not form a manifold mesh
+    }
+    return findDefect(*welded, Checks::kAll, &block).reason.empty();
+  };
+  SurfaceMesh welded;
+  if (clusters.empty()) return block;
+  if (tryWeld(clusters, &welded)) {
+    report->welded_clusters += static_cast<int>(clusters.size());
+    return welded;
+  }
+  std::vector<WeldCluster> accepted;
+  SurfaceMesh best = block;
+  for (const WeldCluster& cluster : clusters) {
+    accepted.push_back(cluster);
+    if (tryWeld(accepted, &welded)) {
+      best = std::move(welded);
+    } else {
+      accepted.pop_back();
+    }
+  }
+  report->welded_clusters += static_cast<int>(accepted.size());
+  report->welds_refused += static_cast<int>(clusters.size() - accepted.size());
+  return best;
+}
+
 // Per vertex of `scan`: 1 if it is a corner of a face of `type`.
 std::vector<uint8_t> verticesOnType(const Polyhedron& scan, FaceType type) {
   std::vector<uint8_t> on(scan.vertices.size(), 0);
@@ -808,16 +854,17 @@ struct WorldMap::BlockIndex {
   double outsideDistance(const Kernel::Point_3& p) const {
     return inside(p) == CGAL::ON_UNBOUNDED_SIDE ? std::sqrt(tree.squared_distance(p)) : 0.0;
   }
-  // Whether the scan's surface at `sample` tells the block something new: it lies more than
-  // `tolerance` outside the block's free space, or it is observed surface within `tolerance` of a
-  // frontier of the block (the scan sees a surface where the block only knows its free space ends).
+  // Whether the scan's surface at `sample` tells the block something new: it lies outside the
+  // block's free space, by more than `tolerance` or, if it is observed surface, within `tolerance`
+  // of a frontier of the block (the scan sees a surface where the block only knows its free space
+  // ends). A sample inside the free space is no news: the union leaves the block as it is there.
+  // (Counting observed samples near a frontier inside it too, the same five views unioned again
+  // and again grew the map by 36% in ten rounds without adding to it.)
   bool isNews(const SurfaceSample& sample, double tolerance) const {
-    const bool outside = inside(sample.point) == CGAL::ON_UNBOUNDED_SIDE;
-    if (!outside && !sample.observed) return false;
+    if (inside(sample.point) != CGAL::ON_UNBOUNDED_SIDE) return false;
     const auto nearest = tree.closest_point_and_primitive(sample.point);
     const bool near = CGAL::squared_distance(sample.point, nearest.first) <= tolerance * tolerance;
-    if (!near) return outside;
-    return sample.observed && isFrontier(faceTypeOf(*mesh, nearest.second));
+    return !near || (sample.observed && isFrontier(faceTypeOf(*mesh, nearest.second)));
   }
 };
 
@@ -1022,6 +1069,8 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           }
           clock.lapMs();
           if (merged.is_empty()) continue;
+          merged = weldedBlock(std::move(merged), key, size, &report);
+          report.validate_ms += clock.lapMs();
           changed.emplace_back(key, std::move(merged));
         }
       }

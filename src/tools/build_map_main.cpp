@@ -186,6 +186,8 @@ int run(const Arguments& args) {
           .field("exact_operations", report.exact_operations)
           .field("rounding_repairs", report.rounding_repairs)
           .field("clip_fallbacks", report.clip_fallbacks)
+          .field("welded_clusters", report.welded_clusters)
+          .field("welds_refused", report.welds_refused)
           .field("union_status", frame_report.status);
       char detail[96];
       if (frame_report.scanned) {

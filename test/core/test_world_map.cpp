@@ -18,6 +18,7 @@
 #include "polyhedral_exploration/core/mesh_validation.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
+#include "polyhedral_exploration/core/vertex_welding.h"
 #include "polyhedral_exploration/core/world_map.h"
 #include "polyhedral_exploration/tools/scan_options.h"
 
@@ -480,6 +481,83 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   EXPECT_LE(clip_fallbacks * 20, pieces);
   expectValidBlocks(pipeline.map());
   EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
+}
+
+// Blocks with an edge shorter than the weld length (see vertex_welding.h).
+int blocksWithShortEdges(const WorldMap& map) {
+  int count = 0;
+  for (const auto& entry : map.blocks()) {
+    count += shortestEdge(toPolyhedron(entry.second)) < kWeldEdgeM ? 1 : 0;
+  }
+  return count;
+}
+
+// A static scene observed again and again converges instead of growing: five real views, unioned
+// four rounds over (keyframe rule off, so every one is unioned every time), and the map takes new
+// views afterwards. Each half of the fix fails it alone:
+//  - observed surface near a frontier of the map counted as news also inside its free space, so
+//    every round re-unioned the same views: 3,140 faces after the fourth round against 2,626 after
+//    the first;
+//  - without welding (vertex_welding.h), clusters of vertices an ulp apart piled up in two blocks,
+//    and the unions of the new views in one of them all failed. (Before both, every union of one
+//    block failed from the third round on.)
+TEST(WorldMapTum, SameViewsUnionedAgainAndAgainConverge) {
+  const TumSequence sequence = readTumSequence(PE_TUM_DIR);
+  ASSERT_EQ(sequence.frames.size(), 200u);
+  ScanOptions build_map_defaults;
+  build_map_defaults.finishForMap();
+  std::vector<Polyhedron> scans;
+  std::vector<Eigen::Isometry3d> poses;
+  for (int index : {0, 5, 10, 15, 19}) {
+    const TumFrame& frame = sequence.frames[index];
+    scans.push_back(scanToPolyhedron(readTumDepthPng(frame.depth_path), PinholeIntrinsics(),
+                                     frame.T_world_camera, build_map_defaults.config)
+                        .polyhedron);
+    poses.push_back(frame.T_world_camera);
+  }
+  WorldMapConfig every_scan;
+  every_scan.keyframe_distance = 0.0;
+  every_scan.keyframe_angle = 0.0;
+  WorldMap map(every_scan);
+  std::vector<int> faces_after_round;
+  double volume_after_first_round = 0.0;
+  int failed = 0, welds_refused = 0;
+  for (int round = 0; round < 4; ++round) {
+    for (size_t k = 0; k < scans.size(); ++k) {
+      const IntegrationReport report = map.integrate(scans[k], poses[k]);
+      if (!report.ok) {
+        ++failed;
+        std::printf("round %d, view %zu rejected: %s\n", round, k, report.status.c_str());
+      }
+      welds_refused += report.welds_refused;
+    }
+    faces_after_round.push_back(map.stats().faces);
+    if (round == 0) volume_after_first_round = map.stats().volume_m3;
+    std::printf("round %d: %d faces, %.3f m^3\n", round, faces_after_round.back(),
+                map.stats().volume_m3);
+  }
+  EXPECT_LE(failed, 1);
+  EXPECT_LE(faces_after_round.back(), 1.15 * faces_after_round.front());
+  EXPECT_LE(map.stats().volume_m3, 1.05 * volume_after_first_round);
+  expectValidBlocks(map);
+  // A block keeps an edge shorter than the weld length only where a weld was refused (and
+  // reported).
+  EXPECT_LE(blocksWithShortEdges(map), welds_refused);
+  // New views still integrate.
+  map.setConfig(WorldMapConfig());
+  MappingPipeline pipeline(build_map_defaults.config, std::move(map));
+  int new_views = 0;
+  for (size_t i = 20; i < 60; ++i) {
+    const TumFrame& frame = sequence.frames[i];
+    DepthImage depth;
+    const FrameReport report = pipeline.process(
+        [&]() -> const DepthImage& { return depth = readTumDepthPng(frame.depth_path); },
+        PinholeIntrinsics(), frame.T_world_camera);
+    if (!report.scanned) continue;
+    EXPECT_TRUE(report.ok) << "frame " << i << ": " << report.status;
+    ++new_views;
+  }
+  EXPECT_GE(new_views, 2);
 }
 
 // build_map on the first 60 shipped frames gives the same map under four malloc settings. The

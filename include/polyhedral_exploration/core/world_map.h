@@ -124,6 +124,8 @@ struct IntegrationReport {
   int exact_operations = 0;         // booleans redone with exact constructions
   int rounding_repairs = 0;         // of them, rounded results whose crossings were pushed apart
   int clip_fallbacks = 0;           // scan pieces cut by the corefinement where clipToBox could not
+  int welded_clusters = 0;          // vertex clusters under kWeldEdgeM welded (vertex_welding.h)
+  int welds_refused = 0;            // clusters left: welding broke their block's validity
   double settle_ms = 0.0;           // moving the scan's vertices that agree with the map into it
   double clip_ms = 0.0;             // the scan simplified once, and its pieces per block
   double union_ms = 0.0;            // corefinement unions
