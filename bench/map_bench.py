@@ -52,6 +52,44 @@ def read_ply(path):
         return xyz, faces["i"].astype(np.uint32)
 
 
+def quaternion_matrix(qx, qy, qz, qw):
+    return np.array([[1 - 2 * (qy * qy + qz * qz), 2 * (qx * qy - qz * qw), 2 * (qx * qz + qy * qw)],
+                     [2 * (qx * qy + qz * qw), 1 - 2 * (qx * qx + qz * qz), 2 * (qy * qz - qx * qw)],
+                     [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]])
+
+
+def observed_surface_voxels(tum, frame_counts, voxel_m, max_frames=0):
+    """How much surface the frames see, against which the map's growth is judged: the number of
+    voxel_m voxels (world frame) that the valid depth points of the first n frames fall in, for each
+    n in frame_counts. Every second pixel; depth frames get the nearest ground-truth pose within
+    0.02 s, as build_map does; intrinsics the ROS/TUM default set."""
+    from PIL import Image
+
+    frames = [l.split() for l in open(os.path.join(tum, "depth.txt")) if l.strip() and not l.startswith("#")]
+    truth = np.array([[float(v) for v in l.split()] for l in open(os.path.join(tum, "groundtruth.txt"))
+                      if l.strip() and not l.startswith("#")])
+    u, v = np.meshgrid(np.arange(0, 640, 2), np.arange(0, 480, 2))
+    seen, counts, used = set(), {}, 0
+    for stamp, name in frames:
+        nearest = int(np.argmin(np.abs(truth[:, 0] - float(stamp))))
+        if abs(truth[nearest, 0] - float(stamp)) > 0.02:
+            continue
+        used += 1
+        depth = np.asarray(Image.open(os.path.join(tum, name)))[::2, ::2] / 5000.0
+        valid = depth > 0.05
+        z = depth[valid]
+        camera = np.stack([(u[valid] - 319.5) / 525.0 * z, (v[valid] - 239.5) / 525.0 * z, z], axis=1)
+        pose = truth[nearest]
+        world = camera @ quaternion_matrix(*pose[4:8]).T + pose[1:4]
+        seen.update(map(tuple, np.unique(np.floor(world / voxel_m).astype(np.int64), axis=0)))
+        if used in frame_counts:
+            counts[used] = len(seen)
+        if max_frames and used >= max_frames:
+            break
+    counts[used] = len(seen)
+    return counts
+
+
 def manifold_unions(scan_paths, tolerance):
     import manifold3d
 
@@ -121,6 +159,15 @@ def main():
         "build_map_summary": summary.strip().splitlines(),
         "peer_rows": peer,
     }
+    # The surface seen, at 20 frames and at the end, for the map's growth between them.
+    for voxel_m in (0.05, 0.02):
+        counts = observed_surface_voxels(args.tum, {20}, voxel_m, args.max_frames)
+        last = max(counts)
+        result["observed_voxels_%dcm_after_20" % round(100 * voxel_m)] = counts.get(20, counts[last])
+        result["observed_voxels_%dcm_final" % round(100 * voxel_m)] = counts[last]
+    result["ours_map_faces_growth"] = result["ours_map_faces_final"] / max(1, result["ours_map_faces_after_20"])
+    result["observed_surface_growth_5cm"] = (result["observed_voxels_5cm_final"] /
+                                             max(1, result["observed_voxels_5cm_after_20"]))
     if result["ours_median_ms_per_keyframe"] > 0:
         result["manifold3d_over_ours_keyframe_time"] = (result["manifold3d_median_ms_per_keyframe"] /
                                                         result["ours_median_ms_per_keyframe"])
@@ -140,7 +187,12 @@ def main():
              "frames 20-50 %.1f ms, 150-200 %.1f ms; map faces after 20 frames %d, at the end %d" % (
                  result["frames"], result["keyframes"], result["failed_unions"], result["ours_median_ms_per_frame"],
                  result["ours_median_ms_frames_20_50"], result["ours_median_ms_frames_150_200"],
-                 result["ours_map_faces_after_20"], result["ours_map_faces_final"])]
+                 result["ours_map_faces_after_20"], result["ours_map_faces_final"]),
+             "",
+             "growth from 20 frames to the end: map faces %.2fx; surface seen (valid depth points, voxels "
+             "of 5 cm) %.2fx, of 2 cm %.2fx" % (
+                 result["ours_map_faces_growth"], result["observed_surface_growth_5cm"],
+                 result["observed_voxels_2cm_final"] / max(1, result["observed_voxels_2cm_after_20"]))]
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write("\n".join(table) + "\n")
 
