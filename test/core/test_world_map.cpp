@@ -306,9 +306,10 @@ struct RoomScans {
   }
 };
 
-// The bar is no failed union at all; today 1 of these 100 scans is rejected (the exact union
-// leaves block-wall faces a few nanometres off their wall, which rounding and every retry keep
-// crossing). A rejected scan must leave the map valid, which is what this test guards.
+// The bar is no failed union at all; today none of these 100 scans is rejected, but at times one
+// was (the exact union left block-wall faces a few nanometres off their wall, which rounding and
+// every retry kept crossing). A rejected scan must leave the map valid, which is what this test
+// guards.
 TEST(WorldMap, HundredSyntheticScansStayValid) {
   const RoomScans room;
   WorldMapConfig config;
@@ -439,6 +440,15 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
   }
 }
 
+// Blocks with an edge shorter than the weld length (see vertex_welding.h).
+int blocksWithShortEdges(const WorldMap& map) {
+  int count = 0;
+  for (const auto& entry : map.blocks()) {
+    count += shortestEdge(toPolyhedron(entry.second)) < kWeldEdgeM ? 1 : 0;
+  }
+  return count;
+}
+
 // All 200 shipped real frames through the pipeline build_map and the mapper nodelet run: the
 // keyframe rule picks the new views (scans are computed only for those), every one of them
 // integrates without a failed union, and every block is valid at the end.
@@ -448,7 +458,7 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   ScanOptions build_map_defaults;  // the scan configuration of build_map and the mapper nodelet
   build_map_defaults.finishForMap();
   MappingPipeline pipeline(build_map_defaults.config, WorldMap());
-  int keyframes = 0, repairs = 0, pieces = 0, clip_fallbacks = 0;
+  int keyframes = 0, repairs = 0, pieces = 0, clip_fallbacks = 0, welds_refused = 0;
   for (size_t i = 0; i < sequence.frames.size(); ++i) {
     const TumFrame& frame = sequence.frames[i];
     DepthImage depth;
@@ -469,6 +479,7 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
     repairs += report.integration.rounding_repairs;
     pieces += report.integration.blocks_changed;
     clip_fallbacks += report.integration.clip_fallbacks;
+    welds_refused += report.integration.welds_refused;
   }
   std::printf(
       "%d keyframes, %d rounded unions repaired, %d of %d block pieces cut by the "
@@ -479,17 +490,10 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
   // to (0 of ~90 pieces today; a clipper that always gave up would leave the map as it is, only
   // slower).
   EXPECT_LE(clip_fallbacks * 20, pieces);
+  // No block keeps a cluster of vertices an ulp apart silently (see vertex_welding.h).
+  EXPECT_LE(blocksWithShortEdges(pipeline.map()), welds_refused);
   expectValidBlocks(pipeline.map());
   EXPECT_GT(pipeline.map().stats().obstacle_area_m2, 1.0);
-}
-
-// Blocks with an edge shorter than the weld length (see vertex_welding.h).
-int blocksWithShortEdges(const WorldMap& map) {
-  int count = 0;
-  for (const auto& entry : map.blocks()) {
-    count += shortestEdge(toPolyhedron(entry.second)) < kWeldEdgeM ? 1 : 0;
-  }
-  return count;
 }
 
 // A static scene observed again and again converges instead of growing: five real views, unioned
