@@ -677,8 +677,12 @@ SurfaceMesh clipToBlock(const SurfaceMesh& scan, const Polyhedron& scan_faces, c
 // after another, each kept if the block stays valid with it.
 SurfaceMesh weldedBlock(SurfaceMesh block, const BlockKey& key, double block_size,
                         IntegrationReport* report) {
+  const bool short_edge = std::any_of(block.edges().begin(), block.edges().end(), [&](Edge e) {
+    return CGAL::squared_distance(block.point(block.vertex(e, 0)),
+                                  block.point(block.vertex(e, 1))) < kWeldEdgeM * kWeldEdgeM;
+  });
+  if (!short_edge) return block;
   const Polyhedron faces = toPolyhedron(block);
-  if (!(shortestEdge(faces) < kWeldEdgeM)) return block;
   const auto cube = cubeOf(key, block_size);
   const Eigen::AlignedBox3d walls(Eigen::Vector3d(cube.xmin(), cube.ymin(), cube.zmin()),
                                   Eigen::Vector3d(cube.xmax(), cube.ymax(), cube.zmax()));
