@@ -1,6 +1,7 @@
 #include "polyhedral_exploration/core/vertex_welding.h"
 
 #include <algorithm>
+#include <bitset>
 #include <cmath>
 #include <limits>
 #include <numeric>
@@ -18,6 +19,8 @@ int wallMaskOf(const Eigen::AlignedBox3d& walls, const Eigen::Vector3d& p) {
   }
   return mask;
 }
+
+int wallCount(int mask) { return static_cast<int>(std::bitset<6>(mask).count()); }
 
 int findRoot(std::vector<int>* parent, int v) {
   while ((*parent)[v] != v) {
@@ -76,8 +79,7 @@ std::vector<WeldCluster> findWeldClusters(const Eigen::AlignedBox3d& walls, doub
     }
     WeldCluster& cluster = clusters[cluster_of[root]];
     cluster_mask[cluster_of[root]] |= masks[v];
-    if (cluster.keep < 0 ||
-        __builtin_popcount(masks[v]) > __builtin_popcount(masks[cluster.keep])) {
+    if (cluster.keep < 0 || wallCount(masks[v]) > wallCount(masks[cluster.keep])) {
       if (cluster.keep >= 0) cluster.merged.push_back(cluster.keep);
       cluster.keep = v;
     } else {

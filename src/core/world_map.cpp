@@ -700,8 +700,8 @@ SurfaceMesh weldedBlock(SurfaceMesh block, const BlockKey& key, double block_siz
     }
     return findDefect(*welded, Checks::kAll, &block).reason.empty();
   };
-  SurfaceMesh welded;
   if (clusters.empty()) return block;
+  SurfaceMesh welded;
   if (tryWeld(clusters, &welded)) {
     report->welded_clusters += static_cast<int>(clusters.size());
     return welded;
@@ -862,8 +862,8 @@ struct WorldMap::BlockIndex {
   // block's free space, by more than `tolerance` or, if it is observed surface, within `tolerance`
   // of a frontier of the block (the scan sees a surface where the block only knows its free space
   // ends). A sample inside the free space is no news: the union leaves the block as it is there.
-  // (Counting observed samples near a frontier inside it too, the same five views unioned again
-  // and again grew the map by 36% in ten rounds without adding to it.)
+  // (Counting observed samples near a frontier inside it too, five views unioned ten rounds over
+  // grew the map from 2,626 to 3,564 faces without adding to it: every view was news every time.)
   bool isNews(const SurfaceSample& sample, double tolerance) const {
     if (inside(sample.point) != CGAL::ON_UNBOUNDED_SIDE) return false;
     const auto nearest = tree.closest_point_and_primitive(sample.point);

@@ -5,8 +5,9 @@
 // the block gets a cluster of vertices an ulp to a few nanometres apart, joined by edges of that
 // length, with sliver faces between them. Such a block is valid (closed, manifold, no face
 // degenerate in double precision, no crossing), so it is kept; but later corefinements that cut
-// near the cluster compute points that round across its slivers. (Five real views unioned again
-// and again: from the third round on every union of one block failed, also those of new views.)
+// near the cluster compute points that round across its slivers. (Five real views unioned four
+// rounds over left such clusters in two blocks, and then every union of new views in one of them
+// failed: WorldMapTum.SameViewsUnionedAgainAndAgainConverge without the welding.)
 // The edge collapse of the re-simplification cannot take such clusters apart: CGAL refuses any
 // collapse that leaves a sliver beside a face 1e8 times its area.
 //

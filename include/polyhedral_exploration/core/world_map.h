@@ -21,7 +21,9 @@
 // union is checked too: if it is broken, the operation is redone with exact constructions and
 // rounded, vertices that rounding put on the wrong side of a nearly coplanar face pushed back to
 // the exact side (failing that, redone with the scan shrunk a little); if it is valid, the
-// simplification is redone with the broken places frozen. All blocks change together or none does:
+// simplification is redone with the broken places frozen. Each changed block is then welded
+// (vertex_welding.h: clusters of vertices under a micrometre apart merged where the block stays
+// valid). All blocks change together or none does:
 // a scan that fails anywhere leaves the map exactly as it was and is reported with the reason.
 #pragma once
 
