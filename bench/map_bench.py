@@ -58,18 +58,19 @@ def quaternion_matrix(qx, qy, qz, qw):
                      [2 * (qx * qz - qy * qw), 2 * (qy * qz + qx * qw), 1 - 2 * (qx * qx + qy * qy)]])
 
 
-def observed_surface_voxels(tum, frame_counts, voxel_m, max_frames=0):
-    """How much surface the frames see, against which the map's growth is judged: the number of
-    voxel_m voxels (world frame) that the valid depth points of the first n frames fall in, for each
-    n in frame_counts. Every second pixel; depth frames get the nearest ground-truth pose within
-    0.02 s, as build_map does; intrinsics the ROS/TUM default set."""
+def observed_surface_voxels(tum, frame_count, voxel_sizes_m, max_frames=0):
+    """How much surface the frames see, against which the map's growth is judged: for each voxel
+    size, the number of voxels (world frame) that the valid depth points of the first frame_count
+    frames fall in, and of all frames. Every second pixel; depth frames get the nearest ground-truth
+    pose within 0.02 s, as build_map does; intrinsics the ROS/TUM default set."""
     from PIL import Image
 
     frames = [l.split() for l in open(os.path.join(tum, "depth.txt")) if l.strip() and not l.startswith("#")]
     truth = np.array([[float(v) for v in l.split()] for l in open(os.path.join(tum, "groundtruth.txt"))
                       if l.strip() and not l.startswith("#")])
     u, v = np.meshgrid(np.arange(0, 640, 2), np.arange(0, 480, 2))
-    seen, counts, used = set(), {}, 0
+    seen = {size: set() for size in voxel_sizes_m}
+    early, used = {}, 0
     for stamp, name in frames:
         nearest = int(np.argmin(np.abs(truth[:, 0] - float(stamp))))
         if abs(truth[nearest, 0] - float(stamp)) > 0.02:
@@ -81,13 +82,14 @@ def observed_surface_voxels(tum, frame_counts, voxel_m, max_frames=0):
         camera = np.stack([(u[valid] - 319.5) / 525.0 * z, (v[valid] - 239.5) / 525.0 * z, z], axis=1)
         pose = truth[nearest]
         world = camera @ quaternion_matrix(*pose[4:8]).T + pose[1:4]
-        seen.update(map(tuple, np.unique(np.floor(world / voxel_m).astype(np.int64), axis=0)))
-        if used in frame_counts:
-            counts[used] = len(seen)
+        for size, voxels in seen.items():
+            voxels.update(map(tuple, np.unique(np.floor(world / size).astype(np.int64), axis=0)))
+        if used == frame_count:
+            early = {size: len(voxels) for size, voxels in seen.items()}
         if max_frames and used >= max_frames:
             break
-    counts[used] = len(seen)
-    return counts
+    final = {size: len(voxels) for size, voxels in seen.items()}
+    return (early or final), final
 
 
 def manifold_unions(scan_paths, tolerance):
@@ -160,11 +162,10 @@ def main():
         "peer_rows": peer,
     }
     # The surface seen, at 20 frames and at the end, for the map's growth between them.
+    early, final = observed_surface_voxels(args.tum, 20, (0.05, 0.02), args.max_frames)
     for voxel_m in (0.05, 0.02):
-        counts = observed_surface_voxels(args.tum, {20}, voxel_m, args.max_frames)
-        last = max(counts)
-        result["observed_voxels_%dcm_after_20" % round(100 * voxel_m)] = counts.get(20, counts[last])
-        result["observed_voxels_%dcm_final" % round(100 * voxel_m)] = counts[last]
+        result["observed_voxels_%dcm_after_20" % round(100 * voxel_m)] = early[voxel_m]
+        result["observed_voxels_%dcm_final" % round(100 * voxel_m)] = final[voxel_m]
     result["ours_map_faces_growth"] = result["ours_map_faces_final"] / max(1, result["ours_map_faces_after_20"])
     result["observed_surface_growth_5cm"] = (result["observed_voxels_5cm_final"] /
                                              max(1, result["observed_voxels_5cm_after_20"]))

@@ -127,7 +127,7 @@ struct IntegrationReport {
   int rounding_repairs = 0;         // of them, rounded results whose crossings were pushed apart
   int clip_fallbacks = 0;           // scan pieces cut by the corefinement where clipToBox could not
   int welded_clusters = 0;          // vertex clusters under kWeldEdgeM welded (vertex_welding.h)
-  int welds_refused = 0;            // clusters left: welding broke their block's validity
+  int welds_refused = 0;            // clusters left: no vertex on all their walls, or invalid
   double settle_ms = 0.0;           // moving the scan's vertices that agree with the map into it
   double clip_ms = 0.0;             // the scan simplified once, and its pieces per block
   double union_ms = 0.0;            // corefinement unions
