@@ -130,6 +130,7 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
   }
   WorldMap map(config);
   map.restore(std::move(blocks), std::move(keyframes));
+  map.weldBlocks();
   return map;
 }
 

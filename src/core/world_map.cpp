@@ -1101,6 +1101,18 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   return report;
 }
 
+int WorldMap::weldBlocks() {
+  IntegrationReport report;
+  for (auto& entry : blocks_) {
+    const int before = report.welded_clusters;
+    SurfaceMesh welded = weldedBlock(entry.second, entry.first, config_.block_size, &report);
+    if (report.welded_clusters == before) continue;
+    entry.second = toSurfaceMesh(toPolyhedron(welded));  // canonical, as integrate() stores blocks
+    indices_.erase(entry.first);
+  }
+  return report.welded_clusters;
+}
+
 bool WorldMap::isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why) const {
   const Eigen::Vector3d sensor_world = T_world_sensor.translation();
   for (size_t k = 0; k < keyframes_.size(); ++k) {

@@ -1,5 +1,6 @@
-// Axis-aligned boxes as closed, outward-oriented typed polyhedra, and the map config to union them
-// exactly: the synthetic maps of the world-map and planner tests and the planner benchmark.
+// Axis-aligned boxes as closed, outward-oriented typed polyhedra (also with a vertex inserted on an
+// edge), and the map config to union them exactly: the synthetic maps of the world-map, welding and
+// planner tests and the planner benchmark.
 #pragma once
 
 #include <array>
@@ -33,6 +34,27 @@ inline Polyhedron boxPolyhedron(const Eigen::Vector3d& lo, const Eigen::Vector3d
 }
 
 inline std::array<FaceType, 6> allOf(FaceType type) { return {type, type, type, type, type, type}; }
+
+// Inserts a vertex on edge (a, b) of `mesh`, `offset_m` from a, splitting both faces on the edge;
+// returns it. With a tiny offset: the cluster of vertices an ulp apart that welding removes.
+inline int insertVertexOnEdge(int a, int b, double offset_m, Polyhedron* mesh) {
+  const int m = mesh->vertexCount();
+  const Eigen::Vector3d from = mesh->vertices[a], to = mesh->vertices[b];
+  mesh->vertices.push_back(from + (to - from).normalized() * offset_m);
+  const int faces = mesh->faceCount();
+  for (int f = 0; f < faces; ++f) {
+    const std::array<int, 3> face = mesh->faces[f];
+    for (int k = 0; k < 3; ++k) {
+      const int x = face[k], y = face[(k + 1) % 3], z = face[(k + 2) % 3];
+      if (!((x == a && y == b) || (x == b && y == a))) continue;
+      mesh->faces[f] = {x, m, z};
+      mesh->faces.push_back({m, y, z});
+      mesh->face_types.push_back(mesh->face_types[f]);
+      break;
+    }
+  }
+  return m;
+}
 
 // A map config that unions every scan wherever it reaches (no keyframe rule, no change test, no
 // far-frontier erosion): exact bookkeeping for synthetic scenes.

@@ -19,26 +19,6 @@ Polyhedron unitCube() {
   return testing::boxPolyhedron(Eigen::Vector3d::Zero(), Eigen::Vector3d::Ones(), kObstacleBox);
 }
 
-// Inserts a vertex on edge (a, b), `offset_m` from a, splitting both faces on the edge; returns it.
-int splitEdge(int a, int b, double offset_m, Polyhedron* mesh) {
-  const int m = mesh->vertexCount();
-  const Eigen::Vector3d from = mesh->vertices[a], to = mesh->vertices[b];
-  mesh->vertices.push_back(from + (to - from).normalized() * offset_m);
-  const int faces = mesh->faceCount();
-  for (int f = 0; f < faces; ++f) {
-    const std::array<int, 3> face = mesh->faces[f];
-    for (int k = 0; k < 3; ++k) {
-      const int x = face[k], y = face[(k + 1) % 3], z = face[(k + 2) % 3];
-      if (!((x == a && y == b) || (x == b && y == a))) continue;
-      mesh->faces[f] = {x, m, z};
-      mesh->faces.push_back({m, y, z});
-      mesh->face_types.push_back(mesh->face_types[f]);
-      break;
-    }
-  }
-  return m;
-}
-
 const Eigen::AlignedBox3d kFarWalls(Eigen::Vector3d::Constant(-10.0),
                                     Eigen::Vector3d::Constant(10.0));
 
@@ -61,7 +41,7 @@ TEST(VertexWelding, NothingToWeldOnACube) {
 
 TEST(VertexWelding, AVertexAnUlpFromAnotherIsWeldedBack) {
   Polyhedron mesh = unitCube();
-  const int inserted = splitEdge(0, 4, 1e-15, &mesh);
+  const int inserted = testing::insertVertexOnEdge(0, 4, 1e-15, &mesh);
   ASSERT_EQ(mesh.faceCount(), 14);
   ASSERT_LT(shortestEdge(mesh), kWeldEdgeM);
   const std::vector<WeldCluster> clusters = findWeldClusters(kFarWalls, kWeldEdgeM, mesh);
@@ -75,8 +55,8 @@ TEST(VertexWelding, AVertexAnUlpFromAnotherIsWeldedBack) {
 
 TEST(VertexWelding, AChainOfShortEdgesIsOneCluster) {
   Polyhedron mesh = unitCube();
-  const int first = splitEdge(0, 4, 2e-9, &mesh);
-  const int second = splitEdge(0, first, 1e-9, &mesh);
+  const int first = testing::insertVertexOnEdge(0, 4, 2e-9, &mesh);
+  const int second = testing::insertVertexOnEdge(0, first, 1e-9, &mesh);
   const std::vector<WeldCluster> clusters = findWeldClusters(kFarWalls, kWeldEdgeM, mesh);
   ASSERT_EQ(clusters.size(), 1u);
   EXPECT_EQ(clusters[0].keep, 0);
@@ -87,7 +67,7 @@ TEST(VertexWelding, AChainOfShortEdgesIsOneCluster) {
 
 TEST(VertexWelding, EdgesAtTheWeldLengthAreNoCluster) {
   Polyhedron mesh = unitCube();
-  splitEdge(0, 4, 2.0 * kWeldEdgeM, &mesh);
+  testing::insertVertexOnEdge(0, 4, 2.0 * kWeldEdgeM, &mesh);
   EXPECT_TRUE(findWeldClusters(kFarWalls, kWeldEdgeM, mesh).empty());
 }
 

@@ -416,6 +416,25 @@ TEST(WorldMap, LoadRejectsBrokenFiles) {
   std::remove(path.c_str());
 }
 
+// A map saved with a cluster of vertices an ulp apart in a block (as maps were before blocks were
+// welded) is healed on load: the block comes back welded, the solid the same.
+TEST(WorldMap, LoadWeldsClustersOfVerticesAnUlpApart) {
+  const std::string path = tempPath("cluster.ply");
+  Polyhedron block = boxPolyhedron({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, allOf(FaceType::kObstacle));
+  testing::insertVertexOnEdge(0, 4, 1e-15, &block);
+  WorldMap saved;
+  saved.restore({{BlockKey{0, 0, 0}, toSurfaceMesh(block)}}, {});
+  ASSERT_LT(shortestEdge(toPolyhedron(saved.blocks().at(BlockKey{0, 0, 0}))), kWeldEdgeM);
+  saveMap(path, saved);
+  const WorldMap loaded = loadMap(path);
+  std::remove(path.c_str());
+  const Polyhedron welded = toPolyhedron(loaded.blocks().at(BlockKey{0, 0, 0}));
+  EXPECT_EQ(welded.faceCount(), 12);
+  EXPECT_DOUBLE_EQ(shortestEdge(welded), 1.0);
+  EXPECT_NEAR(loaded.stats().volume_m3, 1.0, 1e-12);
+  expectValidBlocks(loaded);
+}
+
 TEST(WorldMap, ConfigValidationNamesTheField) {
   struct Bad {
     const char* field;

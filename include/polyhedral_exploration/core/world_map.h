@@ -187,6 +187,12 @@ class WorldMap {
   // The sensor poses of the scans unioned so far (the keyframe rule compares against them).
   const std::vector<Eigen::Isometry3d>& keyframes() const { return keyframes_; }
 
+  // Welds every block as integrate() welds the blocks it changes (vertex_welding.h), where the
+  // block stays valid; returns the clusters welded. The loader calls it, so that a map saved before
+  // blocks were welded is healed (a block holding such a cluster may fail every later union of it,
+  // so integrate() would never get to weld it). A no-op on maps this version saved.
+  int weldBlocks();
+
   // Replaces the content (used by the map loader); every mesh must be a valid closed block.
   void restore(std::map<BlockKey, SurfaceMesh> blocks, std::vector<Eigen::Isometry3d> keyframes) {
     blocks_ = std::move(blocks);
