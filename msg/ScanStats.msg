@@ -5,6 +5,9 @@ uint32 frame                  # clouds received so far, this one included
 bool integrated               # the map took the frame: unioned, or a view it already had
 bool keyframe                 # the frame's scan was unioned into the map
 string union_status           # "ok", "ok: no new view (...)", or why the frame was rejected
+uint32 retries                # unions redone with a perturbed scan
+uint32 welded_clusters        # clusters of vertices under 1 um apart welded in the changed blocks
+uint32 welds_refused          # such clusters left: welding would break their block's validity
 
 float64 scan_ms               # depth frame -> world-frame polyhedron (0 for a known view)
 float64 union_ms              # settling into the map, clipping to blocks and unions, milliseconds

@@ -175,6 +175,9 @@ class MapperNodelet : public nodelet::Nodelet {
     stats.integrated = report.ok;
     stats.keyframe = report.integration.keyframe;
     stats.union_status = report.status;
+    stats.retries = report.integration.retries;
+    stats.welded_clusters = report.integration.welded_clusters;
+    stats.welds_refused = report.integration.welds_refused;
     stats.scan_ms = report.scan_times.total();
     stats.union_ms = report.integration.unionStageMs();
     stats.simplify_ms = report.integration.simplify_ms;
