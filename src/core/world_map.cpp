@@ -1086,12 +1086,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     report.status = std::string("unexpected failure: ") + error.what();
     return report;
   }
-  // Blocks are kept in canonical form (rebuilt from their vertex and face lists, as the loader
-  // does), so that a saved and loaded map continues exactly as one that never stopped.
-  for (auto& entry : changed) {
-    blocks_[entry.first] = toSurfaceMesh(toPolyhedron(entry.second));
-    indices_.erase(entry.first);
-  }
+  for (const auto& entry : changed) storeBlock(entry.first, entry.second);
   report.blocks_changed = static_cast<int>(changed.size());
   keyframes_.push_back(T_world_sensor);
   report.keyframe = true;
@@ -1101,14 +1096,17 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   return report;
 }
 
+void WorldMap::storeBlock(const BlockKey& key, const SurfaceMesh& block) {
+  blocks_[key] = toSurfaceMesh(toPolyhedron(block));
+  indices_.erase(key);
+}
+
 int WorldMap::weldBlocks() {
-  IntegrationReport report;
+  IntegrationReport report;  // only its weld counts
   for (auto& entry : blocks_) {
     const int before = report.welded_clusters;
-    SurfaceMesh welded = weldedBlock(entry.second, entry.first, config_.block_size, &report);
-    if (report.welded_clusters == before) continue;
-    entry.second = toSurfaceMesh(toPolyhedron(welded));  // canonical, as integrate() stores blocks
-    indices_.erase(entry.first);
+    const SurfaceMesh welded = weldedBlock(entry.second, entry.first, config_.block_size, &report);
+    if (report.welded_clusters != before) storeBlock(entry.first, welded);
   }
   return report.welded_clusters;
 }

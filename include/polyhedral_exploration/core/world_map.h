@@ -203,6 +203,9 @@ class WorldMap {
  private:
   struct BlockIndex;  // AABB tree and inside test of a block, built when first needed
   const BlockIndex& indexOf(const BlockKey& key) const;
+  // Stores `block` as block `key`, in canonical form (rebuilt from its vertex and face lists, as
+  // the loader does), so that a saved and loaded map continues exactly as one that never stopped.
+  void storeBlock(const BlockKey& key, const SurfaceMesh& block);
   // The scan with the vertices that agree with the map moved settle_depth inside it (world frame).
   Polyhedron settleIntoMap(const Polyhedron& scan_world, const Eigen::Vector3d& sensor_world) const;
 
