@@ -169,6 +169,16 @@ def main():
     result["ours_map_faces_growth"] = result["ours_map_faces_final"] / max(1, result["ours_map_faces_after_20"])
     result["observed_surface_growth_5cm"] = (result["observed_voxels_5cm_final"] /
                                              max(1, result["observed_voxels_5cm_after_20"]))
+    # What the union time follows: the vertices the corefinement cuts (intersection curves), not the
+    # size of the scan.
+    cut = [f for f in keyframes if f.get("intersection_vertices", 0) > 0]
+    if len(cut) >= 3:
+        union_ms = [f["union_ms"] for f in cut]
+        result["ours_median_intersection_vertices_per_keyframe"] = med([f["intersection_vertices"] for f in cut])
+        result["ours_unsimplified_faces_per_keyframe"] = med([f["unsimplified_faces"] for f in cut])
+        result["correlation_union_ms_intersection_vertices"] = statistics.correlation(
+            union_ms, [f["intersection_vertices"] for f in cut])
+        result["correlation_union_ms_scan_faces"] = statistics.correlation(union_ms, [f["scan_faces"] for f in cut])
     if result["ours_median_ms_per_keyframe"] > 0:
         result["manifold3d_over_ours_keyframe_time"] = (result["manifold3d_median_ms_per_keyframe"] /
                                                         result["ours_median_ms_per_keyframe"])
@@ -194,6 +204,12 @@ def main():
              "of 5 cm) %.2fx, of 2 cm %.2fx" % (
                  result["ours_map_faces_growth"], result["observed_surface_growth_5cm"],
                  result["observed_voxels_2cm_final"] / max(1, result["observed_voxels_2cm_after_20"]))]
+    if "correlation_union_ms_intersection_vertices" in result:
+        table += ["", "union time against the vertices the corefinement cuts: r = %.2f (against the scan's faces: "
+                  "r = %.2f); per keyframe (median) %d such vertices, %d faces before re-simplification" % (
+                      result["correlation_union_ms_intersection_vertices"], result["correlation_union_ms_scan_faces"],
+                      result["ours_median_intersection_vertices_per_keyframe"],
+                      result["ours_unsimplified_faces_per_keyframe"])]
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write("\n".join(table) + "\n")
 

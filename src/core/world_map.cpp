@@ -428,6 +428,10 @@ struct StageTimes {
   int exact_operations = 0;  // operations redone with exact constructions
   int rounding_repairs = 0;  // rounded exact results whose crossings were pushed apart
   int clip_fallbacks = 0;    // pieces cut by the corefinement because clipToBox could not
+  // Of the results of the operations, before re-simplification: vertices at none of the operands'
+  // points (where the corefinement cut one operand's faces with the other's), and faces.
+  int intersection_vertices = 0;
+  int unsimplified_faces = 0;
 };
 
 template <class Mesh>
@@ -547,6 +551,16 @@ std::vector<Kernel::Point_3> pointsOf(const SurfaceMesh& a, const SurfaceMesh& b
   return points;
 }
 
+// Books the size of an operation's result before re-simplification (see StageTimes).
+void countCut(const SurfaceMesh& result, const std::vector<Kernel::Point_3>& settled,
+              StageTimes* times) {
+  for (auto v : result.vertices()) {
+    if (!std::binary_search(settled.begin(), settled.end(), result.point(v)))
+      ++times->intersection_vertices;
+  }
+  times->unsimplified_faces += static_cast<int>(result.number_of_faces());
+}
+
 // a op b with face types, simplified within `tolerance` (0: not simplified), as a valid block.
 // Double precision first; if its rounded intersection points leave the result invalid, the
 // operation is redone with exact constructions, rounded, repaired where rounding broke it, checked
@@ -576,6 +590,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       reason = findDefect(out, Checks::kTopology).reason;
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
+        countCut(out, settled, times);
         resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
         // A broken result is one that rounding broke: redone exactly below.
         SurfaceMesh block;
@@ -622,6 +637,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     if (!defect.reason.empty())
       throw Rejected(reason + "; rounding the exact result: " + defect.reason);
     rounded = canonicalMesh(rounded);
+    countCut(rounded, settled, times);
     resolveCoincidentTypes(a_in, b_in, rankOf(op), &rounded);
     return simplifyValidBlock(rounded, cube, tolerance, origin, times);
   } catch (const Rejected& rejection) {
@@ -1062,6 +1078,8 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               report.exact_operations += clip.exact_operations + merge.exact_operations;
               report.rounding_repairs += clip.rounding_repairs + merge.rounding_repairs;
               report.clip_fallbacks += clip.clip_fallbacks;
+              report.intersection_vertices += merge.intersection_vertices;
+              report.unsimplified_faces += merge.unsimplified_faces;
               report.union_ms += merge.boolean_ms;
               report.simplify_ms += merge.simplify_ms;
               report.validate_ms += merge.validate_ms;

@@ -178,6 +178,8 @@ class MapperNodelet : public nodelet::Nodelet {
     stats.retries = report.integration.retries;
     stats.welded_clusters = report.integration.welded_clusters;
     stats.welds_refused = report.integration.welds_refused;
+    stats.intersection_vertices = report.integration.intersection_vertices;
+    stats.unsimplified_faces = report.integration.unsimplified_faces;
     stats.scan_ms = report.scan_times.total();
     stats.union_ms = report.integration.unionStageMs();
     stats.simplify_ms = report.integration.simplify_ms;

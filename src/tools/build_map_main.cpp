@@ -188,6 +188,8 @@ int run(const Arguments& args) {
           .field("clip_fallbacks", report.clip_fallbacks)
           .field("welded_clusters", report.welded_clusters)
           .field("welds_refused", report.welds_refused)
+          .field("intersection_vertices", report.intersection_vertices)
+          .field("unsimplified_faces", report.unsimplified_faces)
           .field("union_status", frame_report.status);
       char detail[96];
       if (frame_report.scanned) {

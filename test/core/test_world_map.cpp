@@ -73,14 +73,21 @@ TEST(WorldMap, TwoOverlappingCubesHaveTheExactUnionVolumeAndTypes) {
     auto a_types = allOf(FaceType::kObstacle);
     a_types[0] = FaceType::kFrontierFar;
     a_types[5] = FaceType::kFrontierFar;
-    ASSERT_TRUE(
-        map.integrate(boxPolyhedron({0.25, 0.25, 0.25}, {1.25, 1.25, 1.25}, a_types), kIdentity)
-            .ok);
+    const IntegrationReport first =
+        map.integrate(boxPolyhedron({0.25, 0.25, 0.25}, {1.25, 1.25, 1.25}, a_types), kIdentity);
+    ASSERT_TRUE(first.ok) << first.status;
+    // Into empty blocks: stored as they are, nothing cut.
+    EXPECT_EQ(first.intersection_vertices, 0);
+    EXPECT_EQ(first.unsimplified_faces, 0);
     const IntegrationReport report = map.integrate(
         boxPolyhedron({0.75, 0.25, 0.25}, {1.75, 1.25, 1.25}, allOf(FaceType::kObstacle)),
         kIdentity);
     ASSERT_TRUE(report.ok) << report.status;
     const MapStats stats = map.stats();
+    // B's edges cut A's faces (at least where they cross the diagonals of A's four faces B lies
+    // on), and the re-simplification only removed faces of what the unions made.
+    EXPECT_GE(report.intersection_vertices, 4);
+    if (block_size > 2.0) EXPECT_GE(report.unsimplified_faces, stats.faces);
     EXPECT_NEAR(stats.volume_m3, 1.5, 1e-9) << "block size " << block_size;
     expectValidBlocks(map);
     const Polyhedron surface = map.surface();

@@ -94,9 +94,13 @@ class MapperPipelineTest(unittest.TestCase):
         self.assertEqual(failures, [])
         keyframes = sum(1 for s in stats if s.keyframe)
         self.assertGreaterEqual(keyframes, 12)
-        # Retries and welds are per frame: a frame that unions nothing reports none.
-        self.assertEqual([(s.retries, s.welded_clusters, s.welds_refused) for s in stats if not s.keyframe
-                          and (s.retries or s.welded_clusters or s.welds_refused)], [])
+        # Retries, welds and cuts are per frame: a frame that unions nothing reports none.
+        self.assertEqual([(s.retries, s.welded_clusters, s.welds_refused, s.intersection_vertices,
+                           s.unsimplified_faces) for s in stats if not s.keyframe
+                          and (s.retries or s.welded_clusters or s.welds_refused or s.intersection_vertices
+                               or s.unsimplified_faces)], [])
+        # The keyframes' unions cut the map (the first keyframe only fills empty blocks).
+        self.assertGreater(sum(s.intersection_vertices for s in stats), 0)
         for s in stats:
             self.assertEqual(s.header.frame_id, OPTICAL_FRAME,
                              "the TUM frame id, leading '/' and all, reached the mapper")

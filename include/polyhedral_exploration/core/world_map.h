@@ -128,11 +128,16 @@ struct IntegrationReport {
   int clip_fallbacks = 0;           // scan pieces cut by the corefinement where clipToBox could not
   int welded_clusters = 0;          // vertex clusters under kWeldEdgeM welded (vertex_welding.h)
   int welds_refused = 0;            // clusters left: no vertex on all their walls, or invalid
-  double settle_ms = 0.0;           // moving the scan's vertices that agree with the map into it
-  double clip_ms = 0.0;             // the scan simplified once, and its pieces per block
-  double union_ms = 0.0;            // corefinement unions
-  double simplify_ms = 0.0;         // re-simplification
-  double validate_ms = 0.0;         // closed, manifold, self-intersection checks
+  // The unions' results before re-simplification, summed over the changed blocks: vertices the
+  // corefinement made where it cut the block with the scan's piece (the intersection curves; what
+  // the union's time grows with), and faces (what the re-simplification had to reduce).
+  int intersection_vertices = 0;
+  int unsimplified_faces = 0;
+  double settle_ms = 0.0;    // moving the scan's vertices that agree with the map into it
+  double clip_ms = 0.0;      // the scan simplified once, and its pieces per block
+  double union_ms = 0.0;     // corefinement unions
+  double simplify_ms = 0.0;  // re-simplification
+  double validate_ms = 0.0;  // closed, manifold, self-intersection checks
   // The rest of the wall time: face-type resolution, mesh copies and conversions, storing the
   // changed blocks (grows with the blocks touched).
   double other_ms = 0.0;
