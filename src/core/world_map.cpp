@@ -590,11 +590,13 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       reason = findDefect(out, Checks::kTopology).reason;
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
-        countCut(out, settled, times);
         resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
         // A broken result is one that rounding broke: redone exactly below.
         SurfaceMesh block;
-        if (simplifyIntoBlock(out, cube, tolerance, origin, times, &block, &reason)) return block;
+        if (simplifyIntoBlock(out, cube, tolerance, origin, times, &block, &reason)) {
+          countCut(out, settled, times);  // the result kept, not one redone exactly
+          return block;
+        }
         clock.lapMs();  // simplifyIntoBlock booked its own time
       }
     } else {
