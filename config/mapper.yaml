@@ -12,7 +12,7 @@ target_faces: 1294            # reduce each frame's grid mesh to this many faces
 min_depth: 0.05               # metres: nearer depths count as missing
 fill_holes: 64                # fill missing-data components of at most this many pixels
 bound_enclosed_missing: false # true: missing data inside the frame at the depth around it
-bound_missing_within: 8       # pixels: missing data this near measurements at the depth there
+bound_missing_within: 32      # pixels: missing data this near measurements at the depth there
 occlusion_angle: 89.0         # degrees: faces seen more grazing are frontier-occlusion
 occlusion_min_faces: 40       # ... in connected groups of at least this many faces
 max_type_change: 0.01         # share of faces whose type the reduction may change

@@ -40,13 +40,18 @@ constexpr int kMapScanTargetFaces = 1294;  // the thesis's map experiment
 // sweeps four times the area, most of it space nothing was measured in.
 constexpr double kMapScanFrontierDistance = 4.0;
 // The map's scans cut the sensor's dead border and bound missing data near measurements (within
-// 8 px) by the depth around it, instead of the thesis's cones of free space to the frontier
+// 32 px) by the depth around it, instead of the thesis's cones of free space to the frontier
 // distance, which the unions carved through obstacles other views saw (see
 // ScanPreparationConfig). build_map on the shipped frames: 11.0 m^2 of obstacle surface in 10,768
 // faces, against 5.5 m^2 in 16,284 faces with the thesis's rule (--crop-dead-border 0
-// --bound-missing-within 0); the obstacle area of that map shrank while frames were added.
+// --bound-missing-within 0); the obstacle area of that map shrank while frames were added. 32 px,
+// not the 8 px of before: holes up to ~64 px wide then close near their surface too, which is
+// more conservative (less free space claimed: 6.8 against 8.2 m^3), and the unions cut less (at 8
+// px: 5,710 faces, 19,542 vertices cut by the unions, union + simplification 132-134 ms per
+// keyframe; at 32 px: 4,690, 15,763 and 101-104 ms; 16, 24, 48 and 64 px: 5,350, 4,540, 4,606 and
+// 5,044 faces).
 constexpr bool kMapScanCropDeadBorder = true;
-constexpr int kMapScanBoundMissingWithin = 8;
+constexpr int kMapScanBoundMissingWithin = 32;
 
 // getopt short options of the scan switches.
 extern const char kScanShortOptions[];
