@@ -174,10 +174,10 @@ def main():
     cut = [f for f in keyframes if f.get("intersection_vertices", 0) > 0]
     if len(cut) >= 3:
         union_ms = [f["union_ms"] for f in cut]
-        result["ours_median_intersection_vertices_per_keyframe"] = med([f["intersection_vertices"] for f in cut])
+        vertices = [f["intersection_vertices"] for f in cut]
+        result["ours_median_intersection_vertices_per_keyframe"] = med(vertices)
         result["ours_unsimplified_faces_per_keyframe"] = med([f["unsimplified_faces"] for f in cut])
-        result["correlation_union_ms_intersection_vertices"] = statistics.correlation(
-            union_ms, [f["intersection_vertices"] for f in cut])
+        result["correlation_union_ms_intersection_vertices"] = statistics.correlation(union_ms, vertices)
         result["correlation_union_ms_scan_faces"] = statistics.correlation(union_ms, [f["scan_faces"] for f in cut])
     if result["ours_median_ms_per_keyframe"] > 0:
         result["manifold3d_over_ours_keyframe_time"] = (result["manifold3d_median_ms_per_keyframe"] /

@@ -429,7 +429,8 @@ struct StageTimes {
   int rounding_repairs = 0;  // rounded exact results whose crossings were pushed apart
   int clip_fallbacks = 0;    // pieces cut by the corefinement because clipToBox could not
   // Of the results of the operations, before re-simplification: vertices at none of the operands'
-  // points (where the corefinement cut one operand's faces with the other's), and faces.
+  // points (where the corefinement cut one operand's faces with the other's), and faces. integrate
+  // reports the unions' (a clip by the corefinement, a rare fallback, counts here too, unreported).
   int intersection_vertices = 0;
   int unsimplified_faces = 0;
 };

@@ -85,7 +85,8 @@ TEST(WorldMap, TwoOverlappingCubesHaveTheExactUnionVolumeAndTypes) {
     ASSERT_TRUE(report.ok) << report.status;
     const MapStats stats = map.stats();
     // B's edges cut A's faces (at least where they cross the diagonals of A's four faces B lies
-    // on), and the re-simplification only removed faces of what the unions made.
+    // on). Re-simplification only removes faces: where the map is one block, the union that made
+    // it had at least its faces (split over blocks, the map also holds blocks no union made).
     EXPECT_GE(report.intersection_vertices, 4);
     if (block_size > 2.0) EXPECT_GE(report.unsimplified_faces, stats.faces);
     EXPECT_NEAR(stats.volume_m3, 1.5, 1e-9) << "block size " << block_size;
