@@ -11,6 +11,7 @@
 #include <CGAL/AABB_traits.h>
 #include <CGAL/AABB_tree.h>
 #include <CGAL/AABB_triangle_primitive.h>
+#include <CGAL/Polygon_mesh_processing/bbox.h>
 #include <CGAL/Polygon_mesh_processing/corefinement.h>
 #include <CGAL/Polygon_mesh_processing/manifoldness.h>
 #include <CGAL/Polygon_mesh_processing/measure.h>
@@ -18,6 +19,7 @@
 #include <CGAL/Polygon_mesh_processing/repair_degeneracies.h>
 #include <CGAL/Polygon_mesh_processing/self_intersections.h>
 #include <CGAL/Side_of_triangle_mesh.h>
+#include <CGAL/box_intersection_d.h>
 
 #include <algorithm>
 #include <array>
@@ -48,26 +50,53 @@ typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> typesOf
       .first;
 }
 
-// Carries face types through a corefinement: sub-faces inherit their parent's, copies keep theirs.
+// Faces that may lie on a face of the other operand of an operation whose type outranks theirs (1;
+// see markMayCoincide): the only ones resolveCoincidentTypes has to look at.
+constexpr const char* kMayCoincidePropertyName = "f:may_coincide";
+
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> mayCoincideOf(Mesh& mesh) {
+  return mesh
+      .template add_property_map<typename Mesh::Face_index, uint8_t>(kMayCoincidePropertyName, 0)
+      .first;
+}
+
+// Carries face types (and kMayCoincidePropertyName) through a corefinement: sub-faces inherit their
+// parent's, copies keep theirs.
 template <class Mesh>
 struct TypeVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   using FaceIndex = typename Mesh::Face_index;
-  using TypeMap = typename Mesh::template Property_map<FaceIndex, uint8_t>;
-  std::vector<std::pair<const Mesh*, TypeMap>> maps;
-  uint8_t parent_type = 0;
+  using FaceByteMap = typename Mesh::template Property_map<FaceIndex, uint8_t>;
+  struct Maps {
+    const Mesh* mesh;
+    FaceByteMap types, may_coincide;
+  };
+  std::vector<Maps> maps;
+  uint8_t parent_type = 0, parent_may_coincide = 0;
 
-  TypeMap& of(const Mesh& mesh) {
+  Maps& of(const Mesh& mesh) {
     for (auto& entry : maps) {
-      if (entry.first == &mesh) return entry.second;
+      if (entry.mesh == &mesh) return entry;
     }
     throw std::logic_error("face type map missing for a corefinement operand");
   }
-  void add(Mesh& mesh) { maps.emplace_back(&mesh, typesOf(mesh)); }
+  void add(Mesh& mesh) { maps.push_back({&mesh, typesOf(mesh), mayCoincideOf(mesh)}); }
 
-  void before_subface_creations(FaceIndex f, Mesh& mesh) { parent_type = of(mesh)[f]; }
-  void after_subface_created(FaceIndex f, Mesh& mesh) { of(mesh)[f] = parent_type; }
+  void before_subface_creations(FaceIndex f, Mesh& mesh) {
+    const Maps& m = of(mesh);
+    parent_type = m.types[f];
+    parent_may_coincide = m.may_coincide[f];
+  }
+  void after_subface_created(FaceIndex f, Mesh& mesh) {
+    Maps& m = of(mesh);
+    m.types[f] = parent_type;
+    m.may_coincide[f] = parent_may_coincide;
+  }
   void after_face_copy(FaceIndex from, const Mesh& source, FaceIndex to, Mesh& target) {
-    of(target)[to] = of(source)[from];
+    const Maps& s = of(source);
+    Maps& t = of(target);
+    t.types[to] = s.types[from];
+    t.may_coincide[to] = s.may_coincide[from];
   }
 };
 
@@ -357,10 +386,53 @@ int rankInUnion(FaceType type) {  // free space continuing through a wall beats 
   return type == FaceType::kBlockBoundary ? 4 : (type == FaceType::kObstacle ? 3 : 2);
 }
 
+// Marks (kMayCoincidePropertyName) the faces of `a` and of `b` that are coplanar with a face of the
+// other whose type outranks theirs and whose box meets theirs (exact predicates; a degenerate face
+// is coplanar with anything): the faces of an operation's result that lie on a face of an operand
+// are parts of these. On the shipped frames, 42 of the 65,008 faces of the 51 unions' results (none
+// in 38 unions; most coplanar pairs are walls on walls, of one rank): marking and resolving took
+// ~2.3 ms per keyframe, against ~8.8 ms for a search from every result face (medians).
+template <class Mesh>
+void markMayCoincide(int (*rank)(FaceType), Mesh* a, Mesh* b) {
+  using Face = typename Mesh::Face_index;
+  using Box = CGAL::Box_intersection_d::Box_with_info_d<double, 3, Face>;
+  auto boxesOf = [](const Mesh& mesh) {
+    std::vector<Box> boxes;
+    boxes.reserve(mesh.number_of_faces());
+    for (Face f : mesh.faces()) boxes.emplace_back(PMP::face_bbox(f, mesh), f);
+    return boxes;
+  };
+  std::vector<Box> boxes_a = boxesOf(*a), boxes_b = boxesOf(*b);
+  const auto types_a = typesOf(*a), types_b = typesOf(*b);
+  auto marks_a = mayCoincideOf(*a), marks_b = mayCoincideOf(*b);
+  auto cornersOf = [](const Mesh& mesh, Face f, typename Mesh::Point* corners) {
+    int k = 0;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) corners[k++] = mesh.point(v);
+  };
+  auto markLowerIfCoplanar = [&](const Box& box_a, const Box& box_b) {
+    const Face fa = box_a.info(), fb = box_b.info();
+    const int rank_a = rank(static_cast<FaceType>(types_a[fa])),
+              rank_b = rank(static_cast<FaceType>(types_b[fb]));
+    if (rank_a == rank_b) return;
+    auto& mark = rank_a < rank_b ? marks_a[fa] : marks_b[fb];
+    if (mark != 0) return;
+    typename Mesh::Point p[3], q[3];
+    cornersOf(*a, fa, p);
+    cornersOf(*b, fb, q);
+    for (const auto& corner : q) {
+      if (!CGAL::coplanar(p[0], p[1], p[2], corner)) return;
+    }
+    mark = 1;
+  };
+  CGAL::box_intersection_d(boxes_a.begin(), boxes_a.end(), boxes_b.begin(), boxes_b.end(),
+                           markLowerIfCoplanar);
+}
+
 // Where an output face lies on a face of an operand (coplanar, same orientation), keeps the type
-// of higher rank.
+// of higher rank. `only_marked`: only the faces markMayCoincide marked (carried into `out` by the
+// corefinement) can.
 void resolveCoincidentTypes(const SurfaceMesh& a, const SurfaceMesh& b, int (*rank)(FaceType),
-                            SurfaceMesh* out) {
+                            SurfaceMesh* out, bool only_marked = false) {
   using Triangles = std::vector<Kernel::Triangle_3>;
   using Primitive = CGAL::AABB_triangle_primitive<Kernel, Triangles::const_iterator>;
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
@@ -377,6 +449,15 @@ void resolveCoincidentTypes(const SurfaceMesh& a, const SurfaceMesh& b, int (*ra
     lowest = std::min(lowest, rank(type));
     highest = std::max(highest, rank(type));
   }
+  auto out_types = typesOf(*out);
+  std::vector<Face> looked_at;
+  const auto marks = out->property_map<Face, uint8_t>(kMayCoincidePropertyName);
+  for (Face f : out->faces()) {
+    if (rank(static_cast<FaceType>(out_types[f])) >= highest) continue;
+    if (only_marked && !(marks.second && marks.first[f] != 0)) continue;
+    looked_at.push_back(f);
+  }
+  if (looked_at.empty()) return;
   // The operand faces that can win somewhere: those above the lowest rank, in one tree.
   Triangles triangles;
   std::vector<FaceType> types;
@@ -392,10 +473,8 @@ void resolveCoincidentTypes(const SurfaceMesh& a, const SurfaceMesh& b, int (*ra
   }
   if (triangles.empty()) return;
   const Tree tree(triangles.cbegin(), triangles.cend());
-  auto out_types = typesOf(*out);
   std::vector<Triangles::const_iterator> candidates;
-  for (Face f : out->faces()) {
-    if (rank(static_cast<FaceType>(out_types[f])) >= highest) continue;
+  for (Face f : looked_at) {
     const Kernel::Triangle_3 triangle = triangleOf(*out, f);
     const Kernel::Point_3 centroid = CGAL::centroid(triangle);
     // Operand faces whose boxes hold the centroid (a box query: no distance search).
@@ -580,9 +659,11 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
   try {
     // In place, into the copy of a: its faces that stay are kept, not copied (7% less time).
     SurfaceMesh a = a_in, b = b_in, out;
+    markMayCoincide(rankOf(op), &a, &b);
     const bool ok = corefine(op, a, b, a);
     if (ok) {
       a.collect_garbage();
+      resolveCoincidentTypes(a_in, b_in, rankOf(op), &a, /*only_marked=*/true);
       out = canonicalMesh(a);
     }
     times->boolean_ms += clock.lapMs();
@@ -591,7 +672,6 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
       reason = findDefect(out, Checks::kTopology).reason;
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
-        resolveCoincidentTypes(a_in, b_in, rankOf(op), &out);
         // A broken result is one that rounding broke: redone exactly below.
         SurfaceMesh block;
         if (simplifyIntoBlock(out, cube, tolerance, origin, times, &block, &reason)) {

@@ -9,6 +9,7 @@
 #include <filesystem>
 #include <fstream>
 #include <sstream>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -34,7 +35,19 @@ std::vector<std::string> tumDepthFiles() {
     words >> stamp >> name;
     files.push_back(std::string(PE_TUM_DIR) + "/" + name);
   }
+  // A test failure with the reason, not a vacuous pass or a crash on a missing frame.
+  if (files.empty()) throw std::runtime_error(std::string("no TUM frames listed in ") + PE_TUM_DIR);
   return files;
+}
+
+// Frame `index` of the shipped sequence (throws where it is missing).
+std::string tumDepthFile(size_t index) {
+  const std::vector<std::string> files = tumDepthFiles();
+  if (index >= files.size()) {
+    throw std::runtime_error("frame " + std::to_string(index) + " missing: " + PE_TUM_DIR +
+                             " lists " + std::to_string(files.size()));
+  }
+  return files[index];
 }
 
 struct FrameCheck {
@@ -148,7 +161,7 @@ TEST(TumFrames, RefitWeightedByIncidenceFitsTheMeasuredPointsCloser) {
 }
 
 TEST(TumFrames, TheCloudPathGivesTheSamePolyhedronAsTheDepthPath) {
-  const std::string path = tumDepthFiles()[17];
+  const std::string path = tumDepthFile(17);
   const pe::DepthImage depth = pe::readTumDepthPng(path);
   const pe::PinholeIntrinsics k;
   pe::OrganizedCloud cloud;
@@ -196,9 +209,9 @@ TEST(ScanToPolyhedronCli, BadInputExitsNonZeroWithOneLine) {
   flat.height = 1;
   flat.points_camera.assign(64, Eigen::Vector3f(0, 0, 1));
   pe::writeOrganizedPcd(dir + "/flat.pcd", flat);
-  fs::copy_file(tumDepthFiles()[0], dir + "/cut.png");
+  fs::copy_file(tumDepthFile(0), dir + "/cut.png");
   fs::resize_file(dir + "/cut.png", 4000);
-  const std::string frame = tumDepthFiles()[0];
+  const std::string frame = tumDepthFile(0);
   const std::vector<std::pair<std::string, int>> cases = {
       {"--depth " + dir + "/missing.png", 1},
       {"--depth " + dir + "/text.png", 1},
@@ -227,7 +240,7 @@ TEST(ScanToPolyhedronCli, WritesAPlyAndStats) {
   char pattern[] = "/tmp/pe_cli_XXXXXX";
   const std::string dir = ::mkdtemp(pattern);
   const CliRun run =
-      runCli("--depth " + tumDepthFiles()[3] + " --target-faces 1294 -f 6000 -c 4 -m 0 --output " +
+      runCli("--depth " + tumDepthFile(3) + " --target-faces 1294 -f 6000 -c 4 -m 0 --output " +
              dir + "/p.ply --stats " + dir + "/s.json --pose '1 0 0 0 0 0 1'");
   EXPECT_EQ(run.status, 0) << run.output;
   EXPECT_TRUE(fs::exists(dir + "/p.ply"));
