@@ -1,8 +1,8 @@
 """World-map benchmark: per-frame union and simplification time against map size over a TUM
 sequence, and the same unions done side by side by manifold3d (PyPI) in the same run.
 
-Runs `build_map` over the sequence (stats per frame, every unioned scan polyhedron saved), then
-unions the same scan polyhedra, in the same order, with manifold3d into one whole-world mesh
+Runs `build_map` over the sequence twice (once saving every unioned scan polyhedron, once timed
+with stats per frame), then unions the same scan polyhedra, in the same order, with manifold3d into one whole-world mesh
 (its natural use: no blocks), timing each union, and once more followed by manifold3d's own
 simplify() at our obstacle tolerance. Writes results.json, results.md and map_bench.png (map faces
 and time per frame) to the output folder and prints the table.
@@ -121,14 +121,25 @@ def main():
     for name in os.listdir(scans_dir):
         os.remove(os.path.join(scans_dir, name))
     stats_path = os.path.join(args.out, "stats.jsonl")
-    command = [os.path.join(args.bin, "build_map"), args.tum, "--output", os.path.join(args.out, "map.ply"),
-               "--stats", stats_path, "--save-scans", scans_dir]
-    if args.max_frames:
-        command += ["--max-frames", str(args.max_frames)]
-    print(" ".join(command), file=sys.stderr)
-    summary = subprocess.run(command, check=True, stdout=subprocess.PIPE, text=True).stdout
+    scans_stats_path = os.path.join(args.out, "stats_saving_scans.jsonl")
+
+    def build_map(output, stats, *extra):
+        command = [os.path.join(args.bin, "build_map"), args.tum, "--output", output, "--stats", stats]
+        command += list(extra) + (["--max-frames", str(args.max_frames)] if args.max_frames else [])
+        print(" ".join(command), file=sys.stderr)
+        return subprocess.run(command, check=True, stdout=subprocess.PIPE, text=True).stdout
+
+    # The scans for the peer come from a run of their own: writing them slowed the unions and
+    # simplifications of the same run by ~10% (summed over the keyframes; heap and page cache),
+    # though the writes are outside the timed stages. The timed run follows; its map must be the
+    # same (the maps are deterministic up to rare ties, see README).
+    build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir)
+    summary = build_map(os.path.join(args.out, "map.ply"), stats_path)
     print(summary, file=sys.stderr)
     frames = [json.loads(line) for line in open(stats_path)]
+    scans_run = [json.loads(line) for line in open(scans_stats_path)]
+    if [f.get("map_faces") for f in scans_run] != [f.get("map_faces") for f in frames]:
+        print("map_bench: the run saving the scans built another map than the timed run", file=sys.stderr)
     ours = [f for f in frames if "map_faces" in f]
     keyframes = [f for f in ours if f["keyframe"]]
     scan_paths = sorted(os.path.join(scans_dir, n) for n in os.listdir(scans_dir) if n.startswith("scan_"))

@@ -28,7 +28,7 @@ boundary_simplify_tolerance: 0.02  # metres, ... of type boundaries beside obsta
 scan_erosion: 0.0             # metres: each scan shrunk towards its sensor
 far_frontier_erosion: 0.3     # metres: the far frontier pulled in by this much more
 change_tolerance: 0.05        # metres: a block is updated only where a scan extends it by more
-min_change_area: 0.02         # square metres: ... over at least this area
+min_change_area: 0.1          # square metres: ... over at least this area
 settle_depth: 0.02            # metres: scan vertices within change_tolerance of the map moved this deep into it
 min_region_area: 0.02         # square metres: smaller type regions inside one other region take its type
 keyframe_distance: 0.1        # metres: a scan is unioned only this far ...

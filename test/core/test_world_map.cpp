@@ -250,6 +250,43 @@ TEST(WorldMap, SurfaceSeenAgainWithinTheToleranceStaysAsMapped) {
   }
 }
 
+TEST(WorldMap, NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas) {
+  // A unit cube of free space, then a 12 cm square bar reaching 12 cm out of its +x face: beyond
+  // the 5 cm tolerance, ~0.05 m^2 of the bar's surface is news (its end and four 7 cm strips),
+  // under the default minimum change area (0.1 m^2) and over 0.02 m^2. Then a box doubling the
+  // cube's length: square metres of news.
+  const auto obstacle = allOf(FaceType::kObstacle);
+  const Polyhedron cube = boxPolyhedron({0.25, 0.25, 0.25}, {1.25, 1.25, 1.25}, obstacle);
+  const Polyhedron bar = boxPolyhedron({0.75, 0.6, 0.6}, {1.37, 0.72, 0.72}, obstacle);
+  const Polyhedron wide = boxPolyhedron({0.75, 0.25, 0.25}, {1.75, 1.25, 1.25}, obstacle);
+  for (double min_change_area : {WorldMapConfig().min_change_area, 0.02}) {
+    WorldMapConfig config = changeTestConfig();
+    config.block_size = 10.0;
+    config.settle_depth = 0.0;  // the volumes stay exact: no settling, no re-simplification
+    config.simplify_tolerance = 0.0;
+    config.min_change_area = min_change_area;
+    WorldMap map(config);
+    ASSERT_TRUE(map.integrate(cube, kIdentity).ok);
+    const Polyhedron before = map.surface();
+    const IntegrationReport small = map.integrate(bar, kIdentity);
+    ASSERT_TRUE(small.ok) << small.status;
+    if (min_change_area > 0.05) {
+      EXPECT_EQ(small.blocks_changed, 0) << "min_change_area " << min_change_area;
+      const Polyhedron after = map.surface();
+      EXPECT_EQ(after.vertices, before.vertices);
+      EXPECT_EQ(after.faces, before.faces);
+    } else {
+      EXPECT_EQ(small.blocks_changed, 1) << "min_change_area " << min_change_area;
+      EXPECT_NEAR(map.stats().volume_m3, 1.0 + 0.12 * 0.12 * 0.12, 1e-9);
+    }
+    const IntegrationReport large = map.integrate(wide, kIdentity);
+    ASSERT_TRUE(large.ok) << large.status;
+    EXPECT_EQ(large.blocks_changed, 1) << "min_change_area " << min_change_area;
+    EXPECT_NEAR(map.stats().volume_m3, 1.5, 1e-9);  // the bar lies inside the box
+    expectValidBlocks(map);
+  }
+}
+
 TEST(WorldMap, RejectedScanLeavesTheMapByteIdentical) {
   WorldMap map(testing::unionEverythingConfig(1.0));
   ASSERT_TRUE(

@@ -43,8 +43,14 @@
 namespace polyhedral_exploration {
 
 struct WorldMapConfig {
-  double block_size = 4.0;           // metres, edge of the cubic blocks (aligned to the origin)
-  double simplify_tolerance = 0.01;  // metres; distance the re-simplification may move obstacles
+  double block_size = 4.0;  // metres, edge of the cubic blocks (aligned to the origin)
+  // Metres; distance the re-simplification may move obstacles, as the RMS distance of a merged
+  // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). Not a bound on
+  // every point: a small face beside large ones can move farther (a 12 cm square bar reaching out
+  // of a 1 m cube lost a 12 cm wedge at its root, 17% of its volume). Bounding also the distance to
+  // the plane of every face a collapse changes held that, but took the shipped frames' map from
+  // 4,506 to 8,070 faces and union + simplification from ~74 to 113-127 ms per keyframe.
+  double simplify_tolerance = 0.01;
   // Metres; the same for the rest: frontier and block-wall faces away from any obstacle. They bound
   // the unknown, mostly at the frontier distance (metres away), where the far caps of successive
   // views meet in creases that a centimetre bound would keep forever.
@@ -81,8 +87,13 @@ struct WorldMapConfig {
   // obstacle face of the map, so a frontier is never kept where the scan sees a surface. 0: off.
   double settle_depth = 0.02;
   // Square metres: ... and only where the scan surface beyond change_tolerance covers at least this
-  // much of the block (thin spikes of flickering missing data and noise tails stay out).
-  double min_change_area = 0.02;
+  // much of the block (thin spikes of flickering missing data and noise tails stay out, and so do
+  // news too small to pay for recomputing a block). build_map on the shipped frames with 0.02 /
+  // 0.05 / 0.1 / 0.2: 59 / 56 / 52 / 50 block unions, 4,690 / 4,610 / 4,506 / 4,422 faces,
+  // obstacle surface 10.85 / 10.87 / 10.78 / 10.71 m^2, volume 6.81 / 6.80 / 6.80 / 6.78 m^3; runs
+  // in turn, 0.02 against 0.1: union + simplification 102-107 against 74-87 ms per keyframe
+  // (medians), 1,830-1,930 against 1,623-1,681 ms summed over the 18 keyframes.
+  double min_change_area = 0.1;
   // Square metres: before each re-simplification, a type region smaller than this that borders
   // only one other region (say a speck of one view's frontier on another's observed surface, or of
   // surface in a frontier) takes that region's type; geometry does not change. Such specks are the
