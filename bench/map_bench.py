@@ -2,10 +2,10 @@
 sequence, and the same unions done side by side by manifold3d (PyPI) in the same run.
 
 Runs `build_map` over the sequence twice (once saving every unioned scan polyhedron, once timed
-with stats per frame), then unions the same scan polyhedra, in the same order, with manifold3d into one whole-world mesh
-(its natural use: no blocks), timing each union, and once more followed by manifold3d's own
-simplify() at our obstacle tolerance. Writes results.json, results.md and map_bench.png (map faces
-and time per frame) to the output folder and prints the table.
+with stats per frame), then unions the same scan polyhedra, in the same order, with manifold3d
+into one whole-world mesh (its natural use: no blocks), timing each union, and once more followed
+by manifold3d's own simplify() at our obstacle tolerance. Writes results.json, results.md and
+map_bench.png (map faces and time per frame) to the output folder and prints the table.
 
 Not a test: timings come from a shared machine; compare within one run, as ratios.
 """
@@ -130,8 +130,8 @@ def main():
         return subprocess.run(command, check=True, stdout=subprocess.PIPE, text=True).stdout
 
     # The scans for the peer come from a run of their own: writing them slowed the unions and
-    # simplifications of the same run by ~10% (summed over the keyframes; heap and page cache),
-    # though the writes are outside the timed stages. The timed run follows; its map must be the
+    # simplifications of the same run by ~10% (summed over the keyframes), though the writes are
+    # outside the timed stages (why, not isolated: the heap or the page cache). The timed run follows; its map must be the
     # same (the maps are deterministic up to rare ties, see README).
     build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir)
     summary = build_map(os.path.join(args.out, "map.ply"), stats_path)

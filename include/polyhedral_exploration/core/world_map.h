@@ -90,9 +90,9 @@ struct WorldMapConfig {
   // much of the block (thin spikes of flickering missing data and noise tails stay out, and so do
   // news too small to pay for recomputing a block). build_map on the shipped frames with 0.02 /
   // 0.05 / 0.1 / 0.2: 59 / 56 / 52 / 50 block unions, 4,690 / 4,610 / 4,506 / 4,422 faces,
-  // obstacle surface 10.85 / 10.87 / 10.78 / 10.71 m^2, volume 6.81 / 6.80 / 6.80 / 6.78 m^3; runs
-  // in turn, 0.02 against 0.1: union + simplification 102-107 against 74-87 ms per keyframe
-  // (medians), 1,830-1,930 against 1,623-1,681 ms summed over the 18 keyframes.
+  // obstacle surface 10.85 / 10.87 / 10.78 / 10.71 m^2, volume 6.81 / 6.80 / 6.80 / 6.78 m^3; three
+  // runs each in turn, 0.02 against 0.1: union + simplification 102-109 against 72-74 ms per
+  // keyframe (medians), 1,779-1,868 against 1,583-1,639 ms summed over the 18 keyframes.
   double min_change_area = 0.1;
   // Square metres: before each re-simplification, a type region smaller than this that borders
   // only one other region (say a speck of one view's frontier on another's observed surface, or of
