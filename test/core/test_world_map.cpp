@@ -262,7 +262,9 @@ TEST(WorldMap, NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas) {
   for (double min_change_area : {WorldMapConfig().min_change_area, 0.02}) {
     WorldMapConfig config = changeTestConfig();
     config.block_size = 10.0;
-    config.settle_depth = 0.0;  // the volumes stay exact: no settling, no re-simplification
+    // The volumes stay exact: no settling, no re-simplification (whose area-weighted RMS bound
+    // lets it cut a 12 cm wedge off the bar's root: 1.00144 instead of 1.001728 m^3).
+    config.settle_depth = 0.0;
     config.simplify_tolerance = 0.0;
     config.min_change_area = min_change_area;
     WorldMap map(config);

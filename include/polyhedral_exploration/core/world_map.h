@@ -47,7 +47,8 @@ struct WorldMapConfig {
   // Metres; distance the re-simplification may move obstacles, as the RMS distance of a merged
   // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). Not a bound on
   // every point: a small face beside large ones can move farther (a 12 cm square bar reaching out
-  // of a 1 m cube lost a 12 cm wedge at its root, 17% of its volume). Bounding also the distance to
+  // of a 1 m cube lost a 12 cm wedge at its root, 17% of its volume; see the test
+  // NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas). Bounding also the distance to
   // the plane of every face a collapse changes held that, but took the shipped frames' map from
   // 4,506 to 8,070 faces and union + simplification from ~74 to 113-127 ms per keyframe.
   double simplify_tolerance = 0.01;
