@@ -131,8 +131,8 @@ def main():
 
     # The scans for the peer come from a run of their own: writing them slowed the unions and
     # simplifications of the same run by ~10% (summed over the keyframes), though the writes are
-    # outside the timed stages (why, not isolated: the heap or the page cache). The timed run follows; its map must be the
-    # same (the maps are deterministic up to rare ties, see README).
+    # outside the timed stages (why, not isolated: the heap or the page cache). The timed run
+    # follows; its map must be the same (the maps are deterministic up to rare ties, see README).
     build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir)
     summary = build_map(os.path.join(args.out, "map.ply"), stats_path)
     print(summary, file=sys.stderr)

@@ -43,11 +43,16 @@ struct Rejected : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The byte per face named `name` (added, 0, where the mesh has none yet).
+template <class Mesh>
+typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> faceBytes(
+    Mesh& mesh, const char* name) {
+  return mesh.template add_property_map<typename Mesh::Face_index, uint8_t>(name, 0).first;
+}
+
 template <class Mesh>
 typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> typesOf(Mesh& mesh) {
-  return mesh
-      .template add_property_map<typename Mesh::Face_index, uint8_t>(kFaceTypePropertyName, 0)
-      .first;
+  return faceBytes(mesh, kFaceTypePropertyName);
 }
 
 // Faces that may lie on a face of the other operand of an operation whose type outranks theirs (1;
@@ -56,9 +61,7 @@ constexpr const char* kMayCoincidePropertyName = "f:may_coincide";
 
 template <class Mesh>
 typename Mesh::template Property_map<typename Mesh::Face_index, uint8_t> mayCoincideOf(Mesh& mesh) {
-  return mesh
-      .template add_property_map<typename Mesh::Face_index, uint8_t>(kMayCoincidePropertyName, 0)
-      .first;
+  return faceBytes(mesh, kMayCoincidePropertyName);
 }
 
 // Carries face types (and kMayCoincidePropertyName) through a corefinement: sub-faces inherit their
@@ -389,9 +392,10 @@ int rankInUnion(FaceType type) {  // free space continuing through a wall beats 
 // Marks (kMayCoincidePropertyName) the faces of `a` and of `b` that are coplanar with a face of the
 // other whose type outranks theirs and whose box meets theirs (exact predicates; a degenerate face
 // is coplanar with anything): the faces of an operation's result that lie on a face of an operand
-// are parts of these. On the shipped frames, 42 of the 65,008 faces of the 51 unions' results (none
-// in 38 unions; most coplanar pairs are walls on walls, of one rank): marking and resolving took
-// ~2.3 ms per keyframe, against ~8.8 ms for a search from every result face (medians).
+// are parts of these. On the shipped frames (0.02 m^2 minimum change area; counted in an
+// instrumented build), 42 of the 65,008 faces of the 51 unions' results (none in 38 unions; most
+// coplanar pairs are walls on walls, of one rank): marking and resolving took ~2.3 ms per keyframe,
+// against ~8.8 ms for a search from every result face (medians).
 template <class Mesh>
 void markMayCoincide(int (*rank)(FaceType), Mesh* a, Mesh* b) {
   using Face = typename Mesh::Face_index;
