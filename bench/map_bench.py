@@ -131,9 +131,12 @@ def main():
 
     # The scans for the peer come from a run of their own: writing them slowed the unions and
     # simplifications of the same run by ~10% (summed over the keyframes), though the writes are
-    # outside the timed stages (why, not isolated: the heap or the page cache). The timed run
-    # follows; its map must be the same (the maps are deterministic up to rare ties, see README).
-    build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir)
+    # outside the timed stages (why, not isolated: the heap or the page cache). That run also
+    # measures how far the re-simplifications moved the obstacle surface (which changes nothing).
+    # The timed run follows; its map must be the same (the maps are deterministic up to rare ties,
+    # see README).
+    build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir,
+              "--measure-simplification")
     summary = build_map(os.path.join(args.out, "map.ply"), stats_path)
     print(summary, file=sys.stderr)
     frames = [json.loads(line) for line in open(stats_path)]
@@ -170,6 +173,9 @@ def main():
         "manifold3d_simplify_median_ms_per_keyframe": med([r["ms"] for r in peer_simpl]),
         "manifold3d_simplify_final_faces": peer_simpl[-1]["faces"] if peer_simpl else 0,
         "build_map_summary": summary.strip().splitlines(),
+        "simplification_measured_m2": sum(f.get("simplification_measured_m2", 0.0) for f in scans_run),
+        "simplification_beyond_tolerance_m2": sum(f.get("simplification_beyond_m2", 0.0) for f in scans_run),
+        "simplification_max_m": max([f.get("simplification_max_m", 0.0) for f in scans_run] or [0.0]),
         "peer_rows": peer,
     }
     # The surface seen, at 20 frames and at the end, for the map's growth between them.
@@ -221,6 +227,11 @@ def main():
                       result["correlation_union_ms_intersection_vertices"], result["correlation_union_ms_scan_faces"],
                       result["ours_median_intersection_vertices_per_keyframe"],
                       result["ours_unsimplified_faces_per_keyframe"])]
+    table += ["", "re-simplification (the run saving the scans, --measure-simplification): %.2f of %.1f m^2 of the "
+              "unions' obstacle surface moved farther than the tolerance (%.2f%%), at most %.1f mm" % (
+                  result["simplification_beyond_tolerance_m2"], result["simplification_measured_m2"],
+                  100 * result["simplification_beyond_tolerance_m2"] / max(1e-12, result["simplification_measured_m2"]),
+                  1000 * result["simplification_max_m"])]
     with open(os.path.join(args.out, "results.md"), "w") as f:
         f.write("\n".join(table) + "\n")
 

@@ -183,12 +183,83 @@ struct CostAboveTolerance {
   }
 };
 
+// Does the surface around edge (v0, v1) stay within `limit` of itself when the edge collapses to
+// `placed`, both ways (every sample of the faces before within `limit` of the faces after, and the
+// other way round)? Sampled where the two differ: the vertex that moves, the midpoints of its edges
+// and the face centroids. The quadric bounds an area-weighted mean; this bounds each collapse's
+// worst point, which the mean lets a small face beside large ones exceed many times over.
+template <class Mesh>
+bool collapseStaysNear(const Mesh& mesh, typename Mesh::Vertex_index v0,
+                       typename Mesh::Vertex_index v1, const Eigen::Vector3d& placed,
+                       double limit) {
+  using Triangle = std::array<Eigen::Vector3d, 3>;  // [1]: the vertex that moves (or stays)
+  // Reused between calls (the filter runs for every collapse considered).
+  thread_local std::vector<Triangle> before, after;
+  thread_local std::vector<int> after_of, before_of;  // the same face after / before, -1: none
+  before.clear();
+  after.clear();
+  after_of.clear();
+  auto at = [&](typename Mesh::Vertex_index v) {
+    const auto& p = mesh.point(v);
+    return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
+  };
+  for (const auto end : {v0, v1}) {
+    for (const auto h : CGAL::halfedges_around_target(end, mesh)) {
+      if (mesh.is_border(h)) continue;
+      const auto a = mesh.source(h), b = mesh.target(mesh.next(h));
+      const bool on_edge = a == v0 || a == v1 || b == v0 || b == v1;
+      if (end == v1 && on_edge) continue;  // met around v0
+      Triangle face{at(a), at(end), at(b)};
+      before.push_back(face);
+      after_of.push_back(on_edge ? -1 : static_cast<int>(after.size()));
+      if (on_edge) continue;  // vanishes with the edge
+      face[1] = placed;
+      after.push_back(face);
+    }
+  }
+  if (after.empty()) return true;
+  before_of.assign(after.size(), -1);
+  for (size_t i = 0; i < before.size(); ++i) {
+    if (after_of[i] >= 0) before_of[after_of[i]] = static_cast<int>(i);
+  }
+  const double limit_squared = limit * limit;
+  auto within = [&](const Triangle& f, const Eigen::Vector3d& q) {
+    const Kernel::Triangle_3 t(Kernel::Point_3(f[0].x(), f[0].y(), f[0].z()),
+                               Kernel::Point_3(f[1].x(), f[1].y(), f[1].z()),
+                               Kernel::Point_3(f[2].x(), f[2].y(), f[2].z()));
+    return CGAL::squared_distance(Kernel::Point_3(q.x(), q.y(), q.z()), t) <= limit_squared;
+  };
+  // Is q within the limit of `faces`? The sample's own face first (usually the nearest).
+  auto near = [&](const std::vector<Triangle>& faces, int own, const Eigen::Vector3d& q) {
+    if (own >= 0 && within(faces[own], q)) return true;
+    for (size_t i = 0; i < faces.size(); ++i) {
+      if (static_cast<int>(i) != own && within(faces[i], q)) return true;
+    }
+    return false;
+  };
+  auto samplesNear = [&](const Triangle& f, const std::vector<Triangle>& faces, int own) {
+    return near(faces, own, f[1]) && near(faces, own, 0.5 * (f[0] + f[1])) &&
+           near(faces, own, 0.5 * (f[1] + f[2])) && near(faces, own, (f[0] + f[1] + f[2]) / 3.0);
+  };
+  for (size_t i = 0; i < before.size(); ++i) {
+    if (!samplesNear(before[i], after, after_of[i])) return false;
+  }
+  for (size_t j = 0; j < after.size(); ++j) {
+    if (!samplesNear(after[j], before, before_of[j])) return false;
+  }
+  return true;
+}
+
 // Refuses collapses that would make a face almost degenerate (one that already is may stay so),
 // turn a face with a normal by more than 60 degrees, or make a face cross one nearby (touching the
 // collapse's 1-ring): the simplified block must stay a valid polyhedron, and edge collapse knows
-// nothing of self-intersections. Faces farther away are left to the caller's global check.
+// nothing of self-intersections. Faces farther away are left to the caller's global check. Also
+// refuses a collapse that moves the surface around it farther than SimplifyTolerance::local_factor
+// times its tolerance (collapseStaysNear).
+template <class Mesh>
 struct KeepFacesSound {
   double min_area_squared;  // m^4
+  const Constraints<Mesh>* constraints;
   template <class Profile>
   boost::optional<typename Profile::Point> operator()(
       const Profile& profile, boost::optional<typename Profile::Point> placement) const {
@@ -293,6 +364,9 @@ struct KeepFacesSound {
         }
       }
     }
+    const double local_limit =
+        constraints->tolerance.local_factor * constraints->toleranceOf(v0, v1);
+    if (local_limit > 0.0 && !collapseStaysNear(mesh, v0, v1, x, local_limit)) return boost::none;
     return placement;
   }
 };
@@ -500,7 +574,7 @@ int simplifyBlockMesh(const Kernel::Iso_cuboid_3& cube, const SimplifyTolerance&
       *mesh, CostAboveTolerance(),
       CGAL::parameters::get_cost(QuadricCost<Mesh, QuadricMap>{&constraints, &quadrics})
           .get_placement(HalfedgePlacement<Mesh, QuadricMap>{&constraints, &quadrics})
-          .filter(KeepFacesSound{1e-14})
+          .filter(KeepFacesSound<Mesh>{1e-14, &constraints})
           .visitor(MergeVertexData<Mesh, QuadricMap>(&quadrics, &constraints)));
   mesh->remove_property_map(quadrics);
   mesh->collect_garbage();

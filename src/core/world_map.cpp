@@ -516,6 +516,9 @@ struct StageTimes {
   // reports the unions' (a clip by the corefinement, a rare fallback, counts here too, unreported).
   int intersection_vertices = 0;
   int unsimplified_faces = 0;
+  // With `measure` (WorldMapConfig::measure_simplification): see IntegrationReport.
+  bool measure = false;
+  double measured_m2 = 0.0, beyond_m2 = 0.0, max_m = 0.0;
 };
 
 template <class Mesh>
@@ -635,6 +638,42 @@ std::vector<Kernel::Point_3> pointsOf(const SurfaceMesh& a, const SurfaceMesh& b
   return points;
 }
 
+// With times->measure: the obstacle surface of `before`, about one sample per square centimetre
+// (a low-discrepancy sequence on each face, at least one sample per face, each standing for an
+// equal share of its face), against `after` (see IntegrationReport::simplification_*).
+void measureSimplification(const SurfaceMesh& before, const SurfaceMesh& after, double tolerance_m,
+                           StageTimes* times) {
+  if (!times->measure) return;
+  using Primitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
+  using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
+  const Tree tree(faces(after).first, faces(after).second, after);
+  const auto types = before.property_map<SurfaceMesh::Face_index, uint8_t>(kFaceTypePropertyName);
+  if (!types.second || tree.empty()) return;
+  constexpr double kSamplesPerM2 = 1e4;
+  // The R2 sequence (Roberts 2018): k * (1 / g, 1 / g^2) modulo 1, g^3 = g + 1.
+  constexpr double kG = 1.32471795724474602596, kStepU = 1.0 / kG, kStepV = 1.0 / (kG * kG);
+  for (auto f : before.faces()) {
+    if (static_cast<FaceType>(types.first[f]) != FaceType::kObstacle) continue;
+    const auto h = before.halfedge(f);
+    const Kernel::Point_3& a = before.point(before.source(h));
+    const Kernel::Vector_3 u = before.point(before.target(h)) - a,
+                           v = before.point(before.target(before.next(h))) - a;
+    const double area = std::sqrt(CGAL::cross_product(u, v).squared_length()) / 2.0;
+    const int count = std::max(1, static_cast<int>(std::ceil(area * kSamplesPerM2)));
+    for (int k = 0; k < count; ++k) {
+      double s = std::fmod(0.5 + k * kStepU, 1.0), t = std::fmod(0.5 + k * kStepV, 1.0);
+      if (s + t > 1.0) {  // folded into the triangle
+        s = 1.0 - s;
+        t = 1.0 - t;
+      }
+      const double distance = std::sqrt(tree.squared_distance(a + s * u + t * v));
+      times->measured_m2 += area / count;
+      if (distance > tolerance_m) times->beyond_m2 += area / count;
+      times->max_m = std::max(times->max_m, distance);
+    }
+  }
+}
+
 // Books the size of an operation's result before re-simplification (see StageTimes).
 void countCut(const SurfaceMesh& result, const std::vector<Kernel::Point_3>& settled,
               StageTimes* times) {
@@ -680,6 +719,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
         SurfaceMesh block;
         if (simplifyIntoBlock(out, cube, tolerance, origin, times, &block, &reason)) {
           countCut(out, settled, times);  // the result kept, not one redone exactly
+          measureSimplification(out, block, tolerance.obstacle_m, times);
           return block;
         }
         clock.lapMs();  // simplifyIntoBlock booked its own time
@@ -726,7 +766,9 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     rounded = canonicalMesh(rounded);
     countCut(rounded, settled, times);
     resolveCoincidentTypes(a_in, b_in, rankOf(op), &rounded);
-    return simplifyValidBlock(rounded, cube, tolerance, origin, times);
+    SurfaceMesh block = simplifyValidBlock(rounded, cube, tolerance, origin, times);
+    measureSimplification(rounded, block, tolerance.obstacle_m, times);
+    return block;
   } catch (const Rejected& rejection) {
     throw Rejected(std::string(operation) + " in block (" + std::to_string(key.x) + ", " +
                    std::to_string(key.y) + ", " + std::to_string(key.z) + "): " + rejection.what());
@@ -1139,6 +1181,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
             try {
               SurfaceMesh piece;
               StageTimes clip, merge;
+              merge.measure = config_.measure_simplification;
               if (!crossed) {
                 piece = cubeMesh(key, size);
               } else {
@@ -1167,6 +1210,9 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               report.clip_fallbacks += clip.clip_fallbacks;
               report.intersection_vertices += merge.intersection_vertices;
               report.unsimplified_faces += merge.unsimplified_faces;
+              report.simplification_measured_m2 += merge.measured_m2;
+              report.simplification_beyond_m2 += merge.beyond_m2;
+              report.simplification_max_m = std::max(report.simplification_max_m, merge.max_m);
               report.union_ms += merge.boolean_ms;
               report.simplify_ms += merge.simplify_ms;
               report.validate_ms += merge.validate_ms;

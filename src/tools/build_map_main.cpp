@@ -29,7 +29,15 @@ namespace {
 
 constexpr const char* kProgram = "build_map";
 
-enum Option { kOutput = 3000, kStats, kLoad, kEvery, kMaxFrames, kSaveScans };
+enum Option {
+  kOutput = 3000,
+  kStats,
+  kLoad,
+  kEvery,
+  kMaxFrames,
+  kSaveScans,
+  kMeasureSimplification
+};
 
 struct Arguments {
   std::string folder, output_path, stats_path, load_path;
@@ -55,7 +63,9 @@ void printHelp() {
          "  --max-frames N            stop after N frames (default all)\n"
          "  --save-scans DIR          write every unioned scan polyhedron (world frame) as\n"
          "                            DIR/scan_FRAME.ply, and every rejected one as\n"
-         "                            DIR/failed_FRAME.ply (benchmarks, debugging)\n\n"
+         "                            DIR/failed_FRAME.ply (benchmarks, debugging)\n"
+         "  --measure-simplification  measure how far each re-simplification moved the observed\n"
+         "                            surface (simplification_* in the stats; slower)\n\n"
       << pe::mapOptionsHelp() << "\n"
       << pe::scanOptionsHelp() << "  (build_map: --target-faces " << pe::kMapScanTargetFaces
       << " unless --limit or --target-faces is given, -f " << 1000 * pe::kMapScanFrontierDistance
@@ -65,12 +75,14 @@ void printHelp() {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments args;
-  std::vector<option> options = {{"output", required_argument, nullptr, kOutput},
-                                 {"stats", required_argument, nullptr, kStats},
-                                 {"load", required_argument, nullptr, kLoad},
-                                 {"every", required_argument, nullptr, kEvery},
-                                 {"max-frames", required_argument, nullptr, kMaxFrames},
-                                 {"save-scans", required_argument, nullptr, kSaveScans}};
+  std::vector<option> options = {
+      {"output", required_argument, nullptr, kOutput},
+      {"stats", required_argument, nullptr, kStats},
+      {"load", required_argument, nullptr, kLoad},
+      {"every", required_argument, nullptr, kEvery},
+      {"max-frames", required_argument, nullptr, kMaxFrames},
+      {"save-scans", required_argument, nullptr, kSaveScans},
+      {"measure-simplification", no_argument, nullptr, kMeasureSimplification}};
   pe::appendScanLongOptions(&options);
   pe::appendMapLongOptions(&options);
   auto apply = [&](int code, const char* value) {
@@ -88,6 +100,9 @@ Arguments parseArguments(int argc, char** argv) {
         return true;
       case kSaveScans:
         args.save_scans_dir = value;
+        return true;
+      case kMeasureSimplification:
+        args.map.measure_simplification = true;
         return true;
       case kEvery:
         args.every = pe::parseIntOption("--every", value);
@@ -136,6 +151,7 @@ int run(const Arguments& args) {
   pe::ProgressBar progress(kProgram, static_cast<int>(frames.size()));
   std::vector<double> scan_ms, union_ms, simplify_ms;
   int failed = 0, unreadable = 0;
+  double measured_m2 = 0.0, beyond_m2 = 0.0, deviation_max_m = 0.0;  // --measure-simplification
   for (size_t i = 0; i < frames.size(); ++i) {
     const pe::TumFrame& frame = *frames[i];
     pe::JsonWriter line;
@@ -163,6 +179,9 @@ int run(const Arguments& args) {
         union_ms.push_back(report.unionStageMs());
         simplify_ms.push_back(report.simplify_ms);
       }
+      measured_m2 += report.simplification_measured_m2;
+      beyond_m2 += report.simplification_beyond_m2;
+      deviation_max_m = std::max(deviation_max_m, report.simplification_max_m);
       failed += frame_report.ok ? 0 : 1;
       line.field("scan_ms", frame_report.scan_times.total())
           .field("scan_faces", frame_report.scan_faces)
@@ -189,8 +208,13 @@ int run(const Arguments& args) {
           .field("welded_clusters", report.welded_clusters)
           .field("welds_refused", report.welds_refused)
           .field("intersection_vertices", report.intersection_vertices)
-          .field("unsimplified_faces", report.unsimplified_faces)
-          .field("union_status", frame_report.status);
+          .field("unsimplified_faces", report.unsimplified_faces);
+      if (args.map.measure_simplification) {
+        line.field("simplification_measured_m2", report.simplification_measured_m2)
+            .field("simplification_beyond_m2", report.simplification_beyond_m2)
+            .field("simplification_max_m", report.simplification_max_m);
+      }
+      line.field("union_status", frame_report.status);
       char detail[96];
       if (frame_report.scanned) {
         std::snprintf(detail, sizeof(detail), "| map %d faces | union %.0f ms%s", size.faces,
@@ -222,6 +246,13 @@ int run(const Arguments& args) {
       "volume %.2f m^3\n",
       s.blocks, s.faces, s.vertices, s.bytes / 1e6, s.obstacle_area_m2, s.frontier_area_m2,
       s.volume_m3);
+  if (args.map.measure_simplification) {
+    std::printf(
+        "  simplified  %.2f of %.1f m^2 of obstacle surface moved farther than %.0f mm "
+        "(%.2f%%), at most %.1f mm\n",
+        beyond_m2, measured_m2, 1000 * args.map.simplify_tolerance,
+        measured_m2 > 0 ? 100 * beyond_m2 / measured_m2 : 0.0, 1000 * deviation_max_m);
+  }
   if (!args.output_path.empty()) std::printf("  wrote %s\n", args.output_path.c_str());
   return 0;
 }

@@ -2,6 +2,7 @@
 // many synthetic scans, real frames.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
@@ -262,8 +263,8 @@ TEST(WorldMap, NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas) {
   for (double min_change_area : {WorldMapConfig().min_change_area, 0.02}) {
     WorldMapConfig config = changeTestConfig();
     config.block_size = 10.0;
-    // The volumes stay exact: no settling, no re-simplification (whose area-weighted RMS bound
-    // lets it cut a 12 cm wedge off the bar's root: 1.00144 instead of 1.001728 m^3).
+    // The volumes stay exact: no settling; no re-simplification, so that only the area rule acts
+    // here (re-simplified, see ReSimplificationKeepsASmallBarBesideLargeFaces).
     config.settle_depth = 0.0;
     config.simplify_tolerance = 0.0;
     config.min_change_area = min_change_area;
@@ -287,6 +288,68 @@ TEST(WorldMap, NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas) {
     EXPECT_NEAR(map.stats().volume_m3, 1.5, 1e-9);  // the bar lies inside the box
     expectValidBlocks(map);
   }
+}
+
+// The unit cube and 12 cm bar of the test above, unioned into `map` one after the other with
+// re-simplification; the bar's report.
+IntegrationReport unionCubeThenBar(WorldMap* map) {
+  const auto obstacle = allOf(FaceType::kObstacle);
+  const IntegrationReport cube =
+      map->integrate(boxPolyhedron({0.25, 0.25, 0.25}, {1.25, 1.25, 1.25}, obstacle), kIdentity);
+  EXPECT_TRUE(cube.ok) << cube.status;
+  return map->integrate(boxPolyhedron({0.75, 0.6, 0.6}, {1.37, 0.72, 0.72}, obstacle), kIdentity);
+}
+WorldMapConfig cubeThenBarConfig() {
+  WorldMapConfig config = changeTestConfig();
+  config.block_size = 10.0;
+  config.settle_depth = 0.0;
+  config.min_change_area = 0.02;
+  config.measure_simplification = true;
+  return config;
+}
+constexpr double kCubeThenBarObstacleM2 = 6.0 + 4 * 0.12 * 0.12;  // minus the bar's foot, plus it
+constexpr double kCubeThenBarM3 = 1.0 + 0.12 * 0.12 * 0.12;
+
+TEST(WorldMap, ReSimplificationKeepsASmallBarBesideLargeFaces) {
+  // The quadric's tolerance is an area-weighted RMS distance, dominated here by the cube's square
+  // metre faces: by it alone, a collapse at the bar's root cut a 12 cm wedge off the bar
+  // (1.00144 m^3). The bound on each collapse's worst point (SimplifyTolerance::local_factor) keeps
+  // the bar whole.
+  WorldMap map(cubeThenBarConfig());
+  const IntegrationReport report = unionCubeThenBar(&map);
+  ASSERT_TRUE(report.ok) << report.status;
+  EXPECT_EQ(report.blocks_changed, 1);
+  EXPECT_LT(map.stats().faces, report.unsimplified_faces);  // the simplification did collapse
+  EXPECT_NEAR(map.stats().volume_m3, kCubeThenBarM3, 1e-9);
+  // The measurement sees the whole obstacle surface, and none of it moved.
+  EXPECT_NEAR(report.simplification_measured_m2, kCubeThenBarObstacleM2, 1e-6);
+  EXPECT_EQ(report.simplification_beyond_m2, 0.0);
+  EXPECT_LT(report.simplification_max_m, 1e-9);
+  expectValidBlocks(map);
+}
+
+TEST(WorldMap, SimplificationMeasurementReportsTheSurfaceThatMoved) {
+  // Under a 20 cm tolerance the simplification may flatten the bar, and the measurement must then
+  // see the bar's surface away from the result (by up to its 12 cm length).
+  WorldMapConfig config = cubeThenBarConfig();
+  config.simplify_tolerance = 0.2;
+  config.frontier_simplify_tolerance = 0.2;
+  WorldMap map(config);
+  const IntegrationReport report = unionCubeThenBar(&map);
+  ASSERT_TRUE(report.ok) << report.status;
+  ASSERT_GT(kCubeThenBarM3 - map.stats().volume_m3, 1e-5)
+      << "the bar was kept: nothing for the measurement to see";
+  EXPECT_GT(report.simplification_max_m, 0.01);
+  EXPECT_LE(report.simplification_max_m, 0.12 * std::sqrt(3.0) + 1e-9);
+  EXPECT_EQ(report.simplification_beyond_m2, 0.0);  // nothing beyond the 20 cm tolerance
+  EXPECT_NEAR(report.simplification_measured_m2, kCubeThenBarObstacleM2, 1e-6);
+  // Measuring changes nothing: the same map without it.
+  config.measure_simplification = false;
+  WorldMap unmeasured(config);
+  const IntegrationReport plain = unionCubeThenBar(&unmeasured);
+  EXPECT_EQ(plain.simplification_measured_m2, 0.0);
+  EXPECT_EQ(unmeasured.surface().vertices, map.surface().vertices);
+  EXPECT_EQ(unmeasured.surface().faces, map.surface().faces);
 }
 
 TEST(WorldMap, RejectedScanLeavesTheMapByteIdentical) {

@@ -45,12 +45,14 @@ namespace polyhedral_exploration {
 struct WorldMapConfig {
   double block_size = 4.0;  // metres, edge of the cubic blocks (aligned to the origin)
   // Metres; distance the re-simplification may move obstacles, as the RMS distance of a merged
-  // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). Not a bound on
-  // every point: a small face beside large ones can move farther (a 12 cm square bar reaching out
-  // of a 1 m cube lost a 12 cm wedge at its root, 17% of its volume; see the test
-  // NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas). Bounding also the distance to
-  // the plane of every face a collapse changes held that, but took the shipped frames' map from
-  // 4,506 to 8,070 faces and union + simplification from ~74 to 113-127 ms per keyframe.
+  // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). An RMS bound
+  // lets a small face beside large ones move farther, so no single collapse may also move any
+  // point of the surface around it by more than 3 times this (SimplifyTolerance::local_factor;
+  // without that, a 12 cm bar reaching out of a 1 m cube lost a 12 cm wedge at its root: the test
+  // ReSimplificationKeepsASmallBarBesideLargeFaces). Successive collapses can still add up: on the
+  // shipped frames (build_map --measure-simplification) 0.9% of the obstacle surface the unions
+  // made moved farther than this, by at most 89 mm (where obstacle specks under min_region_area
+  // took a frontier's type, and so its tolerance).
   double simplify_tolerance = 0.01;
   // Metres; the same for the rest: frontier and block-wall faces away from any obstacle. They bound
   // the unknown, mostly at the frontier distance (metres away), where the far caps of successive
@@ -111,6 +113,10 @@ struct WorldMapConfig {
   // 27, 81 mm) and shifted by half that: the failures come from near-coincident surfaces, which a
   // perturbation separates.
   int union_retries = 5;
+  // Evaluation: measure how far each re-simplification after a union moved the observed surface
+  // (IntegrationReport::simplification_*; build_map --measure-simplification). Slow (on the shipped
+  // frames, ~4 s against ~1.5 s for all the unions); changes nothing; off in operation.
+  bool measure_simplification = false;
 
   void validate() const;
 };
@@ -145,6 +151,13 @@ struct IntegrationReport {
   // the union's time grows with), and faces (what the re-simplification had to reduce).
   int intersection_vertices = 0;
   int unsimplified_faces = 0;
+  // With WorldMapConfig::measure_simplification, summed over the changed blocks: the obstacle
+  // surface of the unions' results before re-simplification, about one sample per square
+  // centimetre, and its distance to the re-simplified blocks: the area measured (the whole block,
+  // most of it unchanged), the area farther than simplify_tolerance, and the largest distance.
+  double simplification_measured_m2 = 0.0;
+  double simplification_beyond_m2 = 0.0;
+  double simplification_max_m = 0.0;
   double settle_ms = 0.0;    // moving the scan's vertices that agree with the map into it
   double clip_ms = 0.0;      // the scan simplified once, and its pieces per block
   double union_ms = 0.0;     // corefinement unions
