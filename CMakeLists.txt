@@ -46,6 +46,7 @@ add_library(${PROJECT_NAME}_core
   src/core/lzf.cpp
   src/core/map_io.cpp
   src/core/mapping_pipeline.cpp
+  src/core/memory_reuse.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
   src/core/path_planner.cpp
@@ -127,6 +128,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_scan_polyhedron.cpp
     test/core/test_mesh_validation.cpp
     test/core/test_io.cpp
+    test/core/test_memory_reuse.cpp
     test/core/test_tum_frames.cpp
     test/core/test_rounding_repair.cpp
     test/core/test_block_simplification.cpp

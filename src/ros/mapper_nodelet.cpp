@@ -24,6 +24,7 @@
 #include "polyhedral_exploration/ScanStats.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
+#include "polyhedral_exploration/core/memory_reuse.h"
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/ros/mapper_parameters.h"
@@ -36,6 +37,8 @@ class MapperNodelet : public nodelet::Nodelet {
   void onInit() override {
     ros::NodeHandle& nh = getMTNodeHandle();
     ros::NodeHandle& private_nh = getMTPrivateNodeHandle();
+    // The manager process maps frame after frame: its freed frame buffers stay for the next one.
+    if (!keepFreedMemoryForReuse()) NODELET_WARN("mallopt refused: frames may page-fault more");
     try {
       params_ = readMapperParameters(private_nh);
       WorldMap map(params_.map);

@@ -13,6 +13,7 @@
 #include "polyhedral_exploration/core/depth_image.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
+#include "polyhedral_exploration/core/memory_reuse.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
@@ -131,6 +132,7 @@ double median(std::vector<double> values) {
 }
 
 int run(const Arguments& args) {
+  pe::keepFreedMemoryForReuse();  // frame after frame: no page faults for the same buffers
   args.map.validate();
   args.scan.config.validate();
   const pe::TumSequence sequence = pe::readTumSequence(args.folder);
