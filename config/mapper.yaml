@@ -25,6 +25,7 @@ block_size: 4.0               # metres, edge of the cubic blocks
 simplify_tolerance: 0.01      # metres, re-simplification bound near obstacles
 frontier_simplify_tolerance: 0.05  # metres, ... of frontier and block-wall faces
 boundary_simplify_tolerance: 0.02  # metres, ... of type boundaries beside obstacles
+collapse_deviation_factor: 3.0     # no collapse moves the surface farther than this x its tolerance
 scan_erosion: 0.0             # metres: each scan shrunk towards its sensor
 far_frontier_erosion: 0.3     # metres: the far frontier pulled in by this much more
 change_tolerance: 0.05        # metres: a block is updated only where a scan extends it by more

@@ -196,9 +196,11 @@ bool collapseStaysNear(const Mesh& mesh, typename Mesh::Vertex_index v0,
   // Reused between calls (the filter runs for every collapse considered).
   thread_local std::vector<Triangle> before, after;
   thread_local std::vector<int> after_of, before_of;  // the same face after / before, -1: none
+  thread_local std::vector<char> changes;  // by `before` index: moves or vanishes (else: as is)
   before.clear();
   after.clear();
   after_of.clear();
+  changes.clear();
   auto at = [&](typename Mesh::Vertex_index v) {
     const auto& p = mesh.point(v);
     return Eigen::Vector3d(CGAL::to_double(p.x()), CGAL::to_double(p.y()), CGAL::to_double(p.z()));
@@ -212,6 +214,7 @@ bool collapseStaysNear(const Mesh& mesh, typename Mesh::Vertex_index v0,
       Triangle face{at(a), at(end), at(b)};
       before.push_back(face);
       after_of.push_back(on_edge ? -1 : static_cast<int>(after.size()));
+      changes.push_back(on_edge || face[1] != placed);
       if (on_edge) continue;  // vanishes with the edge
       face[1] = placed;
       after.push_back(face);
@@ -241,11 +244,12 @@ bool collapseStaysNear(const Mesh& mesh, typename Mesh::Vertex_index v0,
     return near(faces, own, f[1]) && near(faces, own, 0.5 * (f[0] + f[1])) &&
            near(faces, own, 0.5 * (f[1] + f[2])) && near(faces, own, (f[0] + f[1] + f[2]) / 3.0);
   };
+  // A face that stays as it is lies on both surfaces: its samples need no test.
   for (size_t i = 0; i < before.size(); ++i) {
-    if (!samplesNear(before[i], after, after_of[i])) return false;
+    if (changes[i] && !samplesNear(before[i], after, after_of[i])) return false;
   }
   for (size_t j = 0; j < after.size(); ++j) {
-    if (!samplesNear(after[j], before, before_of[j])) return false;
+    if (changes[before_of[j]] && !samplesNear(after[j], before, before_of[j])) return false;
   }
   return true;
 }
@@ -254,8 +258,8 @@ bool collapseStaysNear(const Mesh& mesh, typename Mesh::Vertex_index v0,
 // turn a face with a normal by more than 60 degrees, or make a face cross one nearby (touching the
 // collapse's 1-ring): the simplified block must stay a valid polyhedron, and edge collapse knows
 // nothing of self-intersections. Faces farther away are left to the caller's global check. Also
-// refuses a collapse that moves the surface around it farther than SimplifyTolerance::local_factor
-// times its tolerance (collapseStaysNear).
+// refuses a collapse that moves the surface around it farther than
+// SimplifyTolerance::collapse_deviation_factor times its tolerance (collapseStaysNear).
 template <class Mesh>
 struct KeepFacesSound {
   double min_area_squared;  // m^4
@@ -365,7 +369,7 @@ struct KeepFacesSound {
       }
     }
     const double local_limit =
-        constraints->tolerance.local_factor * constraints->toleranceOf(v0, v1);
+        constraints->tolerance.collapse_deviation_factor * constraints->toleranceOf(v0, v1);
     if (local_limit > 0.0 && !collapseStaysNear(mesh, v0, v1, x, local_limit)) return boost::none;
     return placement;
   }

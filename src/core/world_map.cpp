@@ -916,6 +916,8 @@ void WorldMapConfig::validate() const {
   if (!(settle_depth >= 0.0)) throw std::invalid_argument("settle_depth must be >= 0 metres");
   if (!(boundary_simplify_tolerance >= 0.0))
     throw std::invalid_argument("boundary_simplify_tolerance must be >= 0 metres");
+  if (!(collapse_deviation_factor >= 0.0))
+    throw std::invalid_argument("collapse_deviation_factor must be >= 0");
   if (!(min_region_area >= 0.0))
     throw std::invalid_argument("min_region_area must be >= 0 square metres");
   if (!(min_change_area >= 0.0)) throw std::invalid_argument("min_change_area must be >= 0 m^2");
@@ -1090,7 +1092,8 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   std::vector<std::pair<BlockKey, SurfaceMesh>> changed;
   const double size = config_.block_size;
   const SimplifyTolerance tolerance{config_.simplify_tolerance, config_.frontier_simplify_tolerance,
-                                    config_.boundary_simplify_tolerance, config_.min_region_area};
+                                    config_.boundary_simplify_tolerance, config_.min_region_area,
+                                    config_.collapse_deviation_factor};
   try {
     for (const auto& v : scan_world.vertices) {
       if (!v.allFinite()) throw Rejected("the scan has a non-finite vertex");

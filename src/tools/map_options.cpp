@@ -23,6 +23,8 @@ const MapSwitch kMapSwitches[] = {
      "re-simplification bound of frontier and block-wall faces away from obstacles, metres"},
     {"boundary-simplify-tolerance", &WorldMapConfig::boundary_simplify_tolerance,
      "how far the re-simplification may move a type boundary beside an obstacle, metres"},
+    {"collapse-deviation-factor", &WorldMapConfig::collapse_deviation_factor,
+     "no collapse moves the surface by more than this many times its tolerance; 0 = no bound"},
     {"scan-erosion", &WorldMapConfig::scan_erosion, "shrink each scan towards its sensor, metres"},
     {"far-frontier-erosion", &WorldMapConfig::far_frontier_erosion,
      "pull each scan's far frontier in towards its sensor by this much more, metres"},

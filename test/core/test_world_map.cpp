@@ -313,8 +313,8 @@ constexpr double kCubeThenBarM3 = 1.0 + 0.12 * 0.12 * 0.12;
 TEST(WorldMap, ReSimplificationKeepsASmallBarBesideLargeFaces) {
   // The quadric's tolerance is an area-weighted RMS distance, dominated here by the cube's square
   // metre faces: by it alone, a collapse at the bar's root cut a 12 cm wedge off the bar
-  // (1.00144 m^3). The bound on each collapse's worst point (SimplifyTolerance::local_factor) keeps
-  // the bar whole.
+  // (1.00144 m^3). The bound on each collapse's worst point
+  // (SimplifyTolerance::collapse_deviation_factor) keeps the bar whole.
   WorldMap map(cubeThenBarConfig());
   const IntegrationReport report = unionCubeThenBar(&map);
   ASSERT_TRUE(report.ok) << report.status;
@@ -326,6 +326,14 @@ TEST(WorldMap, ReSimplificationKeepsASmallBarBesideLargeFaces) {
   EXPECT_EQ(report.simplification_beyond_m2, 0.0);
   EXPECT_LT(report.simplification_max_m, 1e-9);
   expectValidBlocks(map);
+  // Without the bound the scene shows what it is for: the wedge goes, and the measurement sees it.
+  WorldMapConfig unbounded = cubeThenBarConfig();
+  unbounded.collapse_deviation_factor = 0.0;
+  WorldMap rms_only(unbounded);
+  const IntegrationReport cut = unionCubeThenBar(&rms_only);
+  ASSERT_TRUE(cut.ok) << cut.status;
+  EXPECT_LT(rms_only.stats().volume_m3, kCubeThenBarM3 - 1e-4);
+  EXPECT_GT(cut.simplification_max_m, 3 * unbounded.simplify_tolerance);
 }
 
 TEST(WorldMap, SimplificationMeasurementReportsTheSurfaceThatMoved) {
@@ -554,6 +562,7 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
   const Bad bad[] = {
       {"block_size", &WorldMapConfig::block_size, -1.0},
       {"boundary_simplify_tolerance", &WorldMapConfig::boundary_simplify_tolerance, -0.01},
+      {"collapse_deviation_factor", &WorldMapConfig::collapse_deviation_factor, -1.0},
       {"min_region_area", &WorldMapConfig::min_region_area,
        std::numeric_limits<double>::quiet_NaN()},
   };

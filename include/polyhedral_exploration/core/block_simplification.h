@@ -5,12 +5,12 @@
 // onto a neighbour (a half-edge collapse), costed by the quadric error of the planes both have
 // absorbed, and stops when the cheapest one would put a vertex farther than `tolerance` (RMS) from
 // the faces it stands for; no collapse may move the surface around it by more than a few times the
-// tolerance at any point (SimplifyTolerance::local_factor). A vertex may only collapse onto a
-// neighbour that lies on every block wall plane it lies on (walls stay exactly on their planes and
-// simplify within them), and a vertex on a boundary between regions (obstacle | frontier | block
-// wall; the kinds of frontier may trade) only onto the next vertex along its boundary curve (where
-// the curve runs straight within the boundary tolerance) or onto a neighbour within the tolerance,
-// so the regions keep their boundaries to within the boundary tolerance.
+// tolerance at any point (SimplifyTolerance::collapse_deviation_factor). A vertex may only collapse
+// onto a neighbour that lies on every block wall plane it lies on (walls stay exactly on their
+// planes and simplify within them), and a vertex on a boundary between regions (obstacle | frontier
+// | block wall; the kinds of frontier may trade) only onto the next vertex along its boundary curve
+// (where the curve runs straight within the boundary tolerance) or onto a neighbour within the
+// tolerance, so the regions keep their boundaries to within the boundary tolerance.
 //
 // First, small regions take the type of the region around them (absorbSmallRegions): where views
 // disagree by their noise, the union leaves specks of one view's frontier on another's observed
@@ -49,9 +49,8 @@ struct SimplifyTolerance {
   // The tolerances above bound an RMS distance (the quadric's area-weighted mean), which a small
   // face beside large ones can exceed many times over. No single collapse may also move any point
   // of the surface around it farther than this many times its tolerance (sampled; 0: no such
-  // bound). At 3, the shipped frames' map has 4,752 faces against 4,506 without, and the 12 cm bar
-  // of WorldMap.ReSimplificationKeepsASmallBarBesideLargeFaces keeps its root.
-  double local_factor = 3.0;
+  // bound; see WorldMapConfig::collapse_deviation_factor).
+  double collapse_deviation_factor = 3.0;
   bool off() const { return obstacle_m <= 0.0 && frontier_m <= 0.0; }
   double largest() const { return std::max(obstacle_m, frontier_m); }
 };

@@ -46,13 +46,7 @@ struct WorldMapConfig {
   double block_size = 4.0;  // metres, edge of the cubic blocks (aligned to the origin)
   // Metres; distance the re-simplification may move obstacles, as the RMS distance of a merged
   // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). An RMS bound
-  // lets a small face beside large ones move farther, so no single collapse may also move any
-  // point of the surface around it by more than 3 times this (SimplifyTolerance::local_factor;
-  // without that, a 12 cm bar reaching out of a 1 m cube lost a 12 cm wedge at its root: the test
-  // ReSimplificationKeepsASmallBarBesideLargeFaces). Successive collapses can still add up: on the
-  // shipped frames (build_map --measure-simplification) 0.9% of the obstacle surface the unions
-  // made moved farther than this, by at most 89 mm (where obstacle specks under min_region_area
-  // took a frontier's type, and so its tolerance).
+  // lets a small face beside large ones move farther; see collapse_deviation_factor.
   double simplify_tolerance = 0.01;
   // Metres; the same for the rest: frontier and block-wall faces away from any obstacle. They bound
   // the unknown, mostly at the frontier distance (metres away), where the far caps of successive
@@ -65,6 +59,18 @@ struct WorldMapConfig {
   // ~1300 faces (bench/results/reduction_bench.md); held to a centimetre, these curves kept 3,505
   // of the 200-frame map's 5,093 vertices.
   double boundary_simplify_tolerance = 0.02;
+  // No single collapse of the re-simplification may move any point of the surface around it by
+  // more than this many times its tolerance (above; sampled both ways at the moved vertex, its
+  // edges' midpoints and the face centroids). 0: no such bound. Without it, a 12 cm bar reaching
+  // out of a 1 m cube lost a 12 cm wedge at its root (the test
+  // ReSimplificationKeepsASmallBarBesideLargeFaces). On the shipped frames, 0 / 1 / 2 / 3 / 5 / 10
+  // left 4,506 / 6,526 / 5,034 / 4,752 / 4,738 / 4,608 map faces (on noisy surfaces the RMS bound
+  // is what smooths the noise), 3 and 5 kept the bar, and at 3 union + simplification took 80-84
+  // against 78-81 ms per keyframe (medians, runs in turn). Successive collapses can still add up:
+  // at 3, 0.9% of the obstacle surface the unions made moved farther than simplify_tolerance (1.1%
+  // at 0), by at most 89 mm, where obstacle specks under min_region_area took a frontier's type
+  // and so its tolerance (build_map --measure-simplification).
+  double collapse_deviation_factor = 3.0;
   // Metres: each scan is shrunk towards its sensor by this much before the union (vertices slide
   // along their rays, so the scan stays star-shaped). Free space that repeated observations agree
   // on is then already in the map, the union leaves it alone, and the map stops growing from sensor
