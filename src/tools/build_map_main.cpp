@@ -132,7 +132,9 @@ double median(std::vector<double> values) {
 }
 
 int run(const Arguments& args) {
-  pe::keepFreedMemoryForReuse();  // frame after frame: no page faults for the same buffers
+  if (!pe::keepFreedMemoryForReuse()) {  // frame after frame: no page faults for the same buffers
+    std::fprintf(stderr, "%s: mallopt refused; frames may page-fault more\n", kProgram);
+  }
   args.map.validate();
   args.scan.config.validate();
   const pe::TumSequence sequence = pe::readTumSequence(args.folder);

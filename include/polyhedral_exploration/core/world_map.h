@@ -65,11 +65,11 @@ struct WorldMapConfig {
   // out of a 1 m cube lost a 12 cm wedge at its root (the test
   // ReSimplificationKeepsASmallBarBesideLargeFaces). On the shipped frames, 0 / 1 / 2 / 3 / 5 / 10
   // left 4,506 / 6,526 / 5,034 / 4,752 / 4,738 / 4,608 map faces (on noisy surfaces the RMS bound
-  // is what smooths the noise), 3 and 5 kept the bar, and at 3 union + simplification took 80-84
-  // against 78-81 ms per keyframe (medians, runs in turn). Successive collapses can still add up:
-  // at 3, 0.9% of the obstacle surface the unions made moved farther than simplify_tolerance (1.1%
-  // at 0), by at most 89 mm, where obstacle specks under min_region_area took a frontier's type
-  // and so its tolerance (build_map --measure-simplification).
+  // is what smooths the noise), 1 to 5 kept the bar (10 did not), and at 3 union + simplification
+  // took 80-84 against 78-81 ms per keyframe (medians, runs in turn). Successive collapses can
+  // still add up: at 3, 0.9% of the obstacle surface the unions made moved farther than
+  // simplify_tolerance (1.1% at 0), by at most 89 mm, where obstacle specks under min_region_area
+  // took a frontier's type and so its tolerance (build_map --measure-simplification).
   double collapse_deviation_factor = 3.0;
   // Metres: each scan is shrunk towards its sensor by this much before the union (vertices slide
   // along their rays, so the scan stays star-shaped). Free space that repeated observations agree
@@ -160,7 +160,8 @@ struct IntegrationReport {
   // With WorldMapConfig::measure_simplification, summed over the changed blocks: the obstacle
   // surface of the unions' results before re-simplification, about one sample per square
   // centimetre, and its distance to the re-simplified blocks: the area measured (the whole block,
-  // most of it unchanged), the area farther than simplify_tolerance, and the largest distance.
+  // most of it unchanged), the area farther than simplify_tolerance, and the largest distance. The
+  // measuring's own time falls in other_ms.
   double simplification_measured_m2 = 0.0;
   double simplification_beyond_m2 = 0.0;
   double simplification_max_m = 0.0;
