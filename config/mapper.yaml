@@ -17,6 +17,7 @@ occlusion_angle: 89.0         # degrees: faces seen more grazing are frontier-oc
 occlusion_min_faces: 40       # ... in connected groups of at least this many faces
 max_type_change: 0.01         # share of faces whose type the reduction may change
 type_change_cost: 0.0         # metres per face moved across a type boundary (removal order)
+pace_type_budget: false       # true: spend the type-change budget no faster than the faces approach the target
 value_band: 0.3               # remove vertices within a factor 1 + this of the lowest value
 flat_block_tolerance: 0.005   # metres: flat blocks of up to 16x16 pixels first (0: off)
 

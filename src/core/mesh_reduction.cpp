@@ -54,6 +54,11 @@ constexpr int kTileShift = 5;
 constexpr int kNotFiled = -1;         // locked, refused until its ring changes, or removed
 constexpr int kOverLimit = -2;        // above the limit: stays, unless its ring changes
 constexpr int kHeapBand = kMaxBands;  // exact order: filed in the heap
+// Budget pacing (ReductionConfig::pace_type_budget): share of the type-change budget allowed
+// before any progress towards the face target, and the value (metres) beyond which a deferred
+// removal is not deferred again (no geometric value comes near it: pacing then ends for it).
+constexpr double kPaceSlack = 0.05;
+constexpr double kMaxDeferredValue = 1.0;
 
 enum class VertexRole { kLocked, kInterior, kBorder, kTypeBoundary };
 
@@ -82,6 +87,9 @@ class Reducer {
     }
     if (method_ == ContributionMethod::kQuadric) initialiseQuadrics();
     type_change_budget_ = static_cast<long>(config.max_type_change * mesh_.originalFaceCount());
+    pace_ = config.pace_type_budget && config.target_faces > 0 && type_change_budget_ > 0 &&
+            mesh_.faceCount() > config.target_faces;
+    faces_at_start_ = mesh_.faceCount();
   }
 
   ReductionReport run() {
@@ -99,6 +107,7 @@ class Reducer {
     report_.vertices_after = mesh_.vertexCount();
     report_.faces_after = mesh_.faceCount();
     report_.type_changed_samples = type_changed_;
+    report_.type_change_cost = type_change_cost_;
     report_.type_agreement =
         1.0 - static_cast<double>(type_changed_) / std::max(1, mesh_.originalFaceCount());
     report_.stop_value = lowestRemainingValue();
@@ -432,11 +441,11 @@ class Reducer {
       case VertexRole::kTypeBoundary: {
         const int a = ring.vertices[cls.curve_begin], b = ring.vertices[cls.curve_end];
         double relevance = curveRelevance(mesh_.point(a), mesh_.point(v), mesh_.point(b));
-        if (config_.type_change_cost > 0.0) {  // samples the removal moves across the boundary
+        if (type_change_cost_ > 0.0) {  // samples the removal moves across the boundary
           const long delta = typeChangeDelta(mesh_.pixel(v), mesh_.pixel(a), mesh_.pixel(b),
                                              mesh_.faceType(ring.faces[cls.curve_begin]),
                                              mesh_.faceType(ring.faces[cls.curve_end]), false);
-          relevance = std::max(relevance, config_.type_change_cost * std::max(0L, delta));
+          relevance = std::max(relevance, type_change_cost_ * std::max(0L, delta));
         }
         if (method_ != ContributionMethod::kQuadric) return relevance;
         return std::max<double>(relevance, std::min(collapseError(v, a), collapseError(v, b)));
@@ -589,6 +598,36 @@ class Reducer {
     return delta;
   }
 
+  // Share of the way from the mesh the queue started with to the face target, in [0, 1], in
+  // logarithms of the face count.
+  double progressToTarget() const {
+    const double span = std::log(static_cast<double>(faces_at_start_) / config_.target_faces);
+    const double done = std::log(static_cast<double>(faces_at_start_) / mesh_.faceCount());
+    return std::clamp(done / std::max(span, 1e-9), 0.0, 1.0);
+  }
+
+  // Budget pacing: a type-boundary removal that would change `delta` > 0 samples is put off
+  // (re-filed at a higher value; true) if the type-change cost has risen since v was filed, or if
+  // it would spend the budget ahead of the progress towards the face target. In the second case
+  // the cost per sample rises just enough to put this removal into the next band, so that from
+  // now on removals that change many samples wait for higher values and the budget goes to those
+  // that change few. A removal valued beyond kMaxDeferredValue is not put off again.
+  bool deferTypeChange(int v, long delta) {
+    const double filed = state_[v].value;
+    if (filed >= kMaxDeferredValue) return false;
+    const double next_value = filed * (1.0 + std::max(config_.value_band, 0.01)) * 1.01 + 1e-9;
+    double deferred = type_change_cost_ * delta;
+    if (deferred <= next_value) {
+      const double allowed = type_change_budget_ * std::min(1.0, progressToTarget() + kPaceSlack);
+      if (type_changed_ + delta <= allowed) return false;
+      type_change_cost_ = std::max(type_change_cost_, next_value / delta);
+      deferred = type_change_cost_ * delta;
+    }
+    ++report_.type_deferred;
+    file(v, std::min(deferred, kMaxDeferredValue));
+    return true;
+  }
+
   // Removes v and re-triangulates its hole; false (v stays) when the hole cannot be filled
   // validly or the type-change budget would be exceeded.
   bool removeVertex(int v) {
@@ -626,6 +665,7 @@ class Reducer {
           ++report_.budget_refused;
           return false;  // filed again when its ring changes
         }
+        if (pace_ && delta > 0 && deferTypeChange(v, delta)) return false;
         arc(a, b, k, &positions_a_);
         arc(b, a, k, &positions_b_);
         // Collapse along the curve: both sides fan from the nearer curve neighbour.
@@ -699,6 +739,9 @@ class Reducer {
   bool used_fan_ = false;
   long type_change_budget_ = 0;
   long type_changed_ = 0;
+  double type_change_cost_ = config_.type_change_cost;  // metres per sample; pacing raises it
+  bool pace_ = false;
+  int faces_at_start_ = 0;
   ReductionReport report_;
 
   // Scratch, reused for every vertex.

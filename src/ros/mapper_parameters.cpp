@@ -53,6 +53,8 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
   readDouble(nh, "max_type_change", &c.reduction.max_type_change);
   readDouble(nh, "type_change_cost", &c.reduction.type_change_cost);
+  scan.pace_type_budget_given = nh.hasParam("pace_type_budget");
+  read(nh, "pace_type_budget", &c.reduction.pace_type_budget);
   readDouble(nh, "value_band", &c.reduction.value_band);
   readDouble(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
   scan.frontier_distance_given = nh.hasParam("frontier_distance");

@@ -19,6 +19,7 @@ enum LongOnly {
   kOcclusionAngle,
   kMaxTypeChange,
   kTypeChangeCost,
+  kPaceTypeBudget,
   kMinDepth,
   kValueBand,
   kFlatBlockTolerance,
@@ -50,6 +51,7 @@ void ScanOptions::finishForMap() {
   if (!bound_missing_within_given) {
     config.preparation.bound_missing_within = kMapScanBoundMissingWithin;
   }
+  if (!pace_type_budget_given) config.reduction.pace_type_budget = kMapScanPaceTypeBudget;
 }
 
 void appendScanLongOptions(std::vector<option>* options) {
@@ -68,6 +70,7 @@ void appendScanLongOptions(std::vector<option>* options) {
       {"occlusion-angle", required_argument, nullptr, kOcclusionAngle},
       {"max-type-change", required_argument, nullptr, kMaxTypeChange},
       {"type-change-cost", required_argument, nullptr, kTypeChangeCost},
+      {"pace-type-budget", required_argument, nullptr, kPaceTypeBudget},
       {"min-depth", required_argument, nullptr, kMinDepth},
       {"value-band", required_argument, nullptr, kValueBand},
       {"flat-block-tolerance", required_argument, nullptr, kFlatBlockTolerance},
@@ -158,6 +161,13 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
     case kTypeChangeCost:
       config.reduction.type_change_cost = parseDoubleOption("--type-change-cost", argument);
       return true;
+    case kPaceTypeBudget: {
+      const int flag = parseIntOption("--pace-type-budget", argument);
+      if (flag != 0 && flag != 1) throw UsageError("--pace-type-budget takes 0 or 1");
+      config.reduction.pace_type_budget = flag == 1;
+      options->pace_type_budget_given = true;
+      return true;
+    }
     case kFlatBlockTolerance:
       config.reduction.flat_block_tolerance = parseDoubleOption("--flat-block-tolerance", argument);
       return true;
@@ -215,6 +225,11 @@ std::string scanOptionsHelp() {
          "      --type-change-cost M  metres of value per face a type-boundary removal moves\n"
          "                            between frontier and obstacle (default " +
          num(c.reduction.type_change_cost) +
+         ")\n"
+         "      --pace-type-budget 0|1  1: with a face target, spend the type-change budget no\n"
+         "                            faster than the faces approach the target (default " +
+         std::to_string(c.reduction.pace_type_budget ? 1 : 0) + "; for maps " +
+         std::to_string(kMapScanPaceTypeBudget ? 1 : 0) +
          ")\n"
          "      --value-band B        remove vertices within a factor 1+B of the lowest value\n"
          "                            together, in sweeps (default " +

@@ -190,6 +190,7 @@ int run(const Arguments& args) {
         .field("occlusion_angle", cfg.typing.occlusion_angle)
         .field("max_type_change", cfg.reduction.max_type_change)
         .field("type_change_cost", cfg.reduction.type_change_cost)
+        .field("pace_type_budget", cfg.reduction.pace_type_budget)
         .field("flat_block_tolerance", cfg.reduction.flat_block_tolerance)
         .field("min_depth", cfg.preparation.min_depth)
         .field("fx", args.scan.intrinsics.fx)
@@ -225,6 +226,9 @@ int run(const Arguments& args) {
         .field("flat_block_ms", red.flat_block_ms)
         .field("passes", red.passes)
         .field("budget_refused", red.budget_refused)
+        .field("type_deferred", red.type_deferred)
+        .field("type_change_cost_m", red.type_change_cost)
+        .field("type_changed_samples", red.type_changed_samples)
         .field("triangulation_refused", red.triangulation_refused)
         .endObject();
     json.key("polyhedron")

@@ -105,6 +105,7 @@ TEST(MeshReduction, ReTriangulationNeverFlipsATriangle) {
     config.target_faces = 2 + static_cast<int>(rng() % (2 * w * h / 3));
     config.max_type_change = seed % 4 == 0 ? 1.0 : 0.01;
     config.type_change_cost = seed % 3 == 1 ? 0.002 : 0.0;
+    config.pace_type_budget = seed % 5 != 2;
     config.flat_block_tolerance = seed % 5 == 0 ? 0.0 : 0.001 * (seed % 7);
     const pe::ReductionReport report = pe::reduceGridMesh(&mesh, config);
     ASSERT_EQ(mesh.checkConsistency(), "") << "seed " << seed;

@@ -30,6 +30,13 @@ using testing::allOf;
 using testing::boxPolyhedron;
 using Vec = Eigen::Vector3d;
 
+// A request for the nearest frontier from `start`.
+PlanRequest startingAt(const Vec& start) {
+  PlanRequest request;
+  request.start = start;
+  return request;
+}
+
 constexpr FaceType kObstacle = FaceType::kObstacle;
 constexpr FaceType kFrontier = FaceType::kFrontierFar;
 
@@ -143,7 +150,7 @@ TEST(PathPlanner, LCorridorPathTurnsTheCornerSafely) {
   ASSERT_GE(map.blocks().size(), 2u);
   const PathPlanner planner(map);
   const Vec start(0.6, 0.6, 0.6);
-  const PlanResult result = planner.plan(PlanRequest{start});
+  const PlanResult result = planner.plan(startingAt(start));
   ASSERT_EQ(result.goal_type, "frontier") << result.message;
   EXPECT_FALSE(result.start_moved);
   EXPECT_TRUE(result.path.front().isApprox(start));
@@ -165,7 +172,7 @@ TEST(PathPlanner, LCorridorPathTurnsTheCornerSafely) {
 TEST(PathPlanner, TwoRoomsPathGoesThroughTheDoor) {
   const WorldMap map = twoRooms(0.8);
   const PathPlanner planner(map);
-  const PlanResult result = planner.plan(PlanRequest{Vec(1.0, 1.0, 1.0)});
+  const PlanResult result = planner.plan(startingAt(Vec(1.0, 1.0, 1.0)));
   ASSERT_EQ(result.goal_type, "frontier") << result.message;
   EXPECT_NEAR(result.frontier_centroid.x(), 6.2, 1e-9);
   expectSafePath(result.path, map, 0.2);
@@ -186,14 +193,14 @@ TEST(PathPlanner, TwoRoomsPathGoesThroughTheDoor) {
 TEST(PathPlanner, DoorNarrowerThanTheRobotIsNotPassed) {
   const WorldMap map = twoRooms(0.3);  // narrower than 2 x 0.2 m
   const PathPlanner planner(map);
-  const PlanResult result = planner.plan(PlanRequest{Vec(1.0, 1.0, 1.0)});
+  const PlanResult result = planner.plan(startingAt(Vec(1.0, 1.0, 1.0)));
   EXPECT_EQ(result.goal_type, "none");
   EXPECT_TRUE(result.path.empty());
   EXPECT_NE(result.message.find("no reachable frontier"), std::string::npos) << result.message;
   // A smaller robot fits.
   PlannerConfig small;
   small.robot_radius = 0.1;
-  const PlanResult fits = PathPlanner(map, small).plan(PlanRequest{Vec(1.0, 1.0, 1.0)});
+  const PlanResult fits = PathPlanner(map, small).plan(startingAt(Vec(1.0, 1.0, 1.0)));
   EXPECT_EQ(fits.goal_type, "frontier") << fits.message;
   expectSafePath(fits.path, map, 0.1);
 }
@@ -202,7 +209,7 @@ TEST(PathPlanner, ClosedRoomHasNoFrontier) {
   const WorldMap map = mapOfBoxes({boxPolyhedron({0, 0, 0}, {3, 3, 2.5}, allOf(kObstacle))});
   const PathPlanner planner(map);
   EXPECT_EQ(planner.frontierCount(), 0);
-  const PlanResult result = planner.plan(PlanRequest{Vec(1.5, 1.5, 1.0)});
+  const PlanResult result = planner.plan(startingAt(Vec(1.5, 1.5, 1.0)));
   EXPECT_EQ(result.goal_type, "none");
   EXPECT_GT(result.expanded, 0);
 }
@@ -213,7 +220,7 @@ TEST(PathPlanner, PointGoalIsOptimalOnTheGraphAndTheHeuristicExpandsLess) {
   PlannerConfig config;
   config.shortcut = false;
   const PathPlanner planner(map, config);
-  PlanRequest request{start};
+  PlanRequest request = startingAt(start);
   request.has_goal = true;
   request.goal = goal;
   const PlanResult astar = planner.plan(request);
@@ -233,7 +240,7 @@ TEST(PathPlanner, StartOutsideFreeSpaceUsesTheNearestFreeNode) {
   const WorldMap map = lCorridor();
   const PathPlanner planner(map);
   for (const Vec& start : {Vec(0.6, 0.6, -0.5), Vec(0.6, 0.05, 0.6)}) {  // outside; too near a wall
-    const PlanResult result = planner.plan(PlanRequest{start});
+    const PlanResult result = planner.plan(startingAt(start));
     ASSERT_EQ(result.goal_type, "frontier") << result.message;
     EXPECT_TRUE(result.start_moved);
     EXPECT_NE(result.message.find("nearest free node"), std::string::npos) << result.message;
@@ -246,9 +253,9 @@ TEST(PathPlanner, GoalFiltersAndBlacklist) {
   const WorldMap map = lCorridor();
   PlannerConfig config;
   config.min_frontier_area = 1.0;  // the end's two triangles are 0.72 m^2 each
-  EXPECT_EQ(PathPlanner(map, config).plan(PlanRequest{Vec(0.6, 0.6, 0.6)}).goal_type, "none");
+  EXPECT_EQ(PathPlanner(map, config).plan(startingAt(Vec(0.6, 0.6, 0.6))).goal_type, "none");
   const PathPlanner planner(map);
-  PlanRequest request{Vec(0.6, 0.6, 0.6)};
+  PlanRequest request = startingAt(Vec(0.6, 0.6, 0.6));
   const PlanResult first = planner.plan(request);
   ASSERT_EQ(first.goal_type, "frontier");
   request.blacklist.push_back(first.frontier_centroid);
@@ -270,8 +277,8 @@ TEST(PathPlanner, RejectsBadConfigAndBadRequests) {
     EXPECT_NE(std::string(error.what()).find("robot_radius"), std::string::npos);
   }
   const PathPlanner planner(map);
-  EXPECT_THROW(planner.plan(PlanRequest{Vec(NAN, 0, 0)}), std::invalid_argument);
-  PlanRequest request{Vec(0.6, 0.6, 0.6)};
+  EXPECT_THROW(planner.plan(startingAt(Vec(NAN, 0, 0))), std::invalid_argument);
+  PlanRequest request = startingAt(Vec(0.6, 0.6, 0.6));
   request.has_goal = true;
   request.goal = Vec(20, 20, 20);  // not in the map
   const PlanResult result = planner.plan(request);
@@ -336,13 +343,13 @@ TEST(PathPlannerTum, ShippedFramesMapPlansFromTheLastCameraPosition) {
   }
   ASSERT_NE(last, nullptr);
   const PathPlanner planner(map);
-  const PlanResult result = planner.plan(PlanRequest{last->translation()});
+  const PlanResult result = planner.plan(startingAt(last->translation()));
   EXPECT_EQ(result.goal_type, "frontier") << result.message;
   if (result.goal_type == "frontier") expectSafePath(result.path, map, 0.2);
   // From every view of the map: whatever is found never crosses an obstacle or the clearance.
   int found = 0;
   for (const Eigen::Isometry3d& view : map.keyframes()) {
-    const PlanResult from_view = planner.plan(PlanRequest{view.translation()});
+    const PlanResult from_view = planner.plan(startingAt(view.translation()));
     if (from_view.goal_type == "none") continue;
     ++found;
     expectSafePath(from_view.path, map, 0.2);

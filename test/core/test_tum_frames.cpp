@@ -99,6 +99,37 @@ TEST(TumFrames, EveryShippedFrameBecomesAValidTypedSolid) {
   }
 }
 
+// Budget pacing (ReductionConfig::pace_type_budget) spends the type-change budget on the removals
+// that change fewest faces: frames whose budget ran out above the face target come nearer to it,
+// none goes above where it was or above the target, and the budget still holds.
+TEST(TumFrames, PacedTypeBudgetBringsFramesNearerTheFaceTarget) {
+  const auto files = tumDepthFiles();
+  pe::ScanToPolyhedronConfig paced;
+  paced.reduction.target_faces = 1294;
+  paced.reduction.limit = std::numeric_limits<double>::infinity();
+  ASSERT_TRUE(paced.reduction.pace_type_budget);  // the default
+  pe::ScanToPolyhedronConfig unpaced = paced;
+  unpaced.reduction.pace_type_budget = false;
+  long paced_sum = 0, unpaced_sum = 0;
+  int deferred = 0;
+  for (size_t i = 0; i < files.size(); i += 20) {
+    const std::string name = fs::path(files[i]).filename().string();
+    const FrameCheck with = checkFrame(files[i], paced, false);
+    const FrameCheck without = checkFrame(files[i], unpaced, false);
+    const pe::ReductionReport& r = with.result.reduction;
+    EXPECT_LE(r.faces_after, std::max(without.result.reduction.faces_after, 1294)) << name;
+    EXPECT_GE(with.agreement, 0.99) << name;
+    EXPECT_NEAR(with.agreement, r.type_agreement, 1e-12) << name;
+    EXPECT_TRUE(with.validity.isValidSolid()) << name << ": " << with.validity.describe();
+    paced_sum += r.faces_after;
+    unpaced_sum += without.result.reduction.faces_after;
+    deferred += r.type_deferred;
+    EXPECT_EQ(without.result.reduction.type_deferred, 0) << name;
+  }
+  EXPECT_GT(deferred, 0);
+  EXPECT_LT(paced_sum, 0.92 * unpaced_sum) << paced_sum << " against " << unpaced_sum;
+}
+
 TEST(TumFrames, OtherSettingsStayValid) {
   const auto files = tumDepthFiles();
   struct Setting {
@@ -226,6 +257,7 @@ TEST(ScanToPolyhedronCli, BadInputExitsNonZeroWithOneLine) {
       {"--depth " + frame + " --output /nonexistent/dir/out.ply", 1},
       {"--depth " + frame + " --limit abc", 2},
       {"--depth " + frame + " --bogus", 2},
+      {"--depth " + frame + " --pace-type-budget 2", 2},
       {"", 2},
   };
   for (const auto& c : cases) {
@@ -247,7 +279,8 @@ TEST(ScanToPolyhedronCli, WritesAPlyAndStats) {
   std::ifstream stats(dir + "/s.json");
   const std::string json((std::istreambuf_iterator<char>(stats)), std::istreambuf_iterator<char>());
   for (const char* key : {"\"times_ms\"", "\"reduce\"", "\"faces_before\"", "\"faces_after\"",
-                          "\"error_mm\"", "\"rms\"", "\"max\"", "\"valid_solid\":true"}) {
+                          "\"error_mm\"", "\"rms\"", "\"max\"", "\"valid_solid\":true",
+                          "\"pace_type_budget\":true", "\"type_deferred\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
   fs::remove_all(dir);

@@ -89,7 +89,9 @@ TEST(WorldMap, TwoOverlappingCubesHaveTheExactUnionVolumeAndTypes) {
     // on). Re-simplification only removes faces: where the map is one block, the union that made
     // it had at least its faces (split over blocks, the map also holds blocks no union made).
     EXPECT_GE(report.intersection_vertices, 4);
-    if (block_size > 2.0) EXPECT_GE(report.unsimplified_faces, stats.faces);
+    if (block_size > 2.0) {
+      EXPECT_GE(report.unsimplified_faces, stats.faces);
+    }
     EXPECT_NEAR(stats.volume_m3, 1.5, 1e-9) << "block size " << block_size;
     expectValidBlocks(map);
     const Polyhedron surface = map.surface();

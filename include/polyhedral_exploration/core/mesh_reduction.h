@@ -10,8 +10,9 @@
 // The lowest-valued vertex is removed and its hole re-triangulated in pixel space, so the mesh
 // stays a planar triangulation of the image rectangle; new faces inherit the type of the region
 // they fill, so type regions keep their pixels except where a type-boundary curve is simplified,
-// and that change is counted against a budget. The four grid corners and junctions of three or more
-// type regions are never removed.
+// and that change is counted against a budget, spent no faster than the reduction approaches a
+// face target (pace_type_budget). The four grid corners and junctions of three or more type
+// regions are never removed.
 //
 // The thesis reduces interior points first and boundary points afterwards with their own values;
 // since both values are in metres we keep them in one queue, so that a single limit or face
@@ -58,11 +59,21 @@ struct ReductionConfig {
   // Metres per full-resolution face a type-boundary removal moves between the frontier and the
   // obstacle region: such a vertex is valued at the larger of its geometric value and this cost,
   // so the type-change budget goes first to the removals that change fewest faces (and the limit
-  // bounds both). 0 (default): geometric value only. At 0.002 frame 1305031102.160407 stops at
-  // 1,614 faces instead of 2,050 (`scan_to_polyhedron --target-faces 1294`), but the map of the
-  // shipped frames gets worse: 2 failed unions and 36,056 faces against 0 and 16,682
-  // (`build_map --type-change-cost 0.002`), so it is off by default.
+  // bounds both). 0 (default): geometric value only, until budget pacing raises it. A fixed cost
+  // is a poor trade: over 20 shipped frames at 1,294 target faces (without pacing), 0.01 brings
+  // the mean from 1,599 to 1,342 faces but the mean RMS error from 11.9 to 15.0 mm.
   double type_change_cost = 0.0;
+  // With a face target: spend the type-change budget no faster than the reduction approaches the
+  // target (in log face count, plus 5% of the budget at once). A type-boundary removal that would
+  // run ahead is put off to a higher value, and type_change_cost rises just enough for that, so
+  // from then on the budget goes first to the removals that change fewest faces for their
+  // geometric value: a Lagrange multiplier for the budget, found on the way. Without it the
+  // budget goes in geometric order, often early to removals that change many faces, and half the
+  // shipped frames then stop well above the target. Over 20 shipped frames at 1,294 target faces:
+  // mean 1,349 instead of 1,599 faces, 4 instead of 10 frames above 1,400, and where both reach
+  // the target a lower RMS error in 8 of the 10 frames. At 20,518 faces it changes nothing.
+  // Map scans keep it off (kMapScanPaceTypeBudget in tools/scan_options.h says why).
+  bool pace_type_budget = true;
   // Relative width of the value bands removed together (see above); 0: exact lowest-first order.
   double value_band = 0.3;
   // Metres. First, blocks of up to 16 x 16 pixels of one type whose points lie within this of one
@@ -87,6 +98,8 @@ struct ReductionReport {
   int removed_type_boundary = 0;  // vertices removed along a curve between two type regions
   int passes = 0;                 // sweeps over the grid (banded order and negligible values)
   int budget_refused = 0;         // type-boundary removals refused: type-change budget exhausted
+  int type_deferred = 0;          // type-boundary removals put off by budget pacing
+  double type_change_cost = 0.0;  // metres per sample at the end (budget pacing raises it)
   int triangulation_refused = 0;  // removals refused: the hole had no valid triangulation
   // Contribution value (m) of the vertex that stopped the reduction; infinity if none was left.
   double stop_value = std::numeric_limits<double>::infinity();

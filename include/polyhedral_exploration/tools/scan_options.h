@@ -22,13 +22,15 @@ struct ScanOptions {
   bool frontier_distance_given = false;  // -f or --frontier-distance
   bool crop_dead_border_given = false;
   bool bound_missing_within_given = false;
+  bool pace_type_budget_given = false;
 
   // Default stop rule: the contribution limit, unless only --target-faces was given; a tool may
   // default to a face target instead (default_target_faces > 0) when neither was given.
   void finish(int default_target_faces = 0);
   // The defaults of scans that go into a map (build_map, the mapper nodelet), where neither stop
   // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance; and
-  // kMapScanCropDeadBorder and kMapScanBoundMissingWithin unless given. (Map scans use the
+  // kMapScanCropDeadBorder, kMapScanBoundMissingWithin and kMapScanPaceTypeBudget unless given.
+  // (Map scans use the
   // flat-block step as single scans do: build_map on the shipped frames, 10,440 faces and 0 failed
   // unions with it, 10,476 and 0 with --flat-block-tolerance 0; scan ~140 against ~430 ms.)
   void finishForMap();
@@ -52,6 +54,14 @@ constexpr double kMapScanFrontierDistance = 4.0;
 // 5,044 faces).
 constexpr bool kMapScanCropDeadBorder = true;
 constexpr int kMapScanBoundMissingWithin = 32;
+// The map's scans spend the type-change budget in geometric order (ReductionConfig::
+// pace_type_budget off). Pacing brings them nearer their face target (median 1,351 against 1,488
+// faces per keyframe scan on the shipped frames), but the maps it gives are no better: 5,022
+// against 4,752 faces and 16,208 against 14,975 vertices cut by the unions on all shipped
+// frames, union + simplification +8% and +10% summed over the keyframes (two runs in turn, each
+// way); 4,164 against 4,510 faces with --every 2, 6,090 against 6,044 with --keyframe-distance
+// 0.05. The type boundaries it draws with fewer, longer chords cut the map's far frontier anew.
+constexpr bool kMapScanPaceTypeBudget = false;
 
 // getopt short options of the scan switches.
 extern const char kScanShortOptions[];
