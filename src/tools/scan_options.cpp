@@ -138,36 +138,28 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
     case kFillHoles:
       config.preparation.fill_holes = parseIntOption("--fill-holes", argument);
       return true;
-    case kBoundEnclosedMissing: {
-      const int flag = parseIntOption("--bound-enclosed-missing", argument);
-      if (flag != 0 && flag != 1) throw UsageError("--bound-enclosed-missing takes 0 or 1");
-      config.preparation.bound_enclosed_missing = flag == 1;
+    case kBoundEnclosedMissing:
+      config.preparation.bound_enclosed_missing =
+          parseFlagOption("--bound-enclosed-missing", argument);
       return true;
-    }
     case kBoundMissingWithin:
       config.preparation.bound_missing_within = parseIntOption("--bound-missing-within", argument);
       options->bound_missing_within_given = true;
       return true;
-    case kCropDeadBorder: {
-      const int flag = parseIntOption("--crop-dead-border", argument);
-      if (flag != 0 && flag != 1) throw UsageError("--crop-dead-border takes 0 or 1");
-      config.preparation.crop_dead_border = flag == 1;
+    case kCropDeadBorder:
+      config.preparation.crop_dead_border = parseFlagOption("--crop-dead-border", argument);
       options->crop_dead_border_given = true;
       return true;
-    }
     case kValueBand:
       config.reduction.value_band = parseDoubleOption("--value-band", argument);
       return true;
     case kTypeChangeCost:
       config.reduction.type_change_cost = parseDoubleOption("--type-change-cost", argument);
       return true;
-    case kPaceTypeBudget: {
-      const int flag = parseIntOption("--pace-type-budget", argument);
-      if (flag != 0 && flag != 1) throw UsageError("--pace-type-budget takes 0 or 1");
-      config.reduction.pace_type_budget = flag == 1;
+    case kPaceTypeBudget:
+      config.reduction.pace_type_budget = parseFlagOption("--pace-type-budget", argument);
       options->pace_type_budget_given = true;
       return true;
-    }
     case kFlatBlockTolerance:
       config.reduction.flat_block_tolerance = parseDoubleOption("--flat-block-tolerance", argument);
       return true;

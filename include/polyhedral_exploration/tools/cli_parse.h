@@ -41,6 +41,13 @@ inline int parseIntOption(const std::string& option, const char* text) {
   return static_cast<int>(value);
 }
 
+// A switch that takes 0 or 1.
+inline bool parseFlagOption(const std::string& option, const char* text) {
+  const int flag = parseIntOption(option, text);
+  if (flag != 0 && flag != 1) throw UsageError(option + " takes 0 or 1");
+  return flag == 1;
+}
+
 // The tools' getopt_long loop. `options` is the tool's long-option table (not terminated; --help is
 // added here), `short_options` its short options (without the leading ':' and 'h', added here).
 // apply(code, value) handles one option and returns false for a code it does not know. -h and

@@ -60,7 +60,7 @@ constexpr int kMapScanBoundMissingWithin = 32;
 // against 4,752 faces and 16,208 against 14,975 vertices cut by the unions on all shipped
 // frames, union + simplification +8% and +10% summed over the keyframes (two runs in turn, each
 // way); 4,164 against 4,510 faces with --every 2, 6,090 against 6,044 with --keyframe-distance
-// 0.05. The type boundaries it draws with fewer, longer chords cut the map's far frontier anew.
+// 0.05.
 constexpr bool kMapScanPaceTypeBudget = false;
 
 // getopt short options of the scan switches.
