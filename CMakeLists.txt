@@ -40,13 +40,13 @@ add_library(${PROJECT_NAME}_core
   src/core/depth_image.cpp
   src/core/depth_refit.cpp
   src/core/flat_block_coarsening.cpp
+  src/core/frame_memory.cpp
   src/core/free_space_geometry.cpp
   src/core/grid_mesh.cpp
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
   src/core/map_io.cpp
   src/core/mapping_pipeline.cpp
-  src/core/memory_reuse.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
   src/core/path_planner.cpp
@@ -128,7 +128,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_scan_polyhedron.cpp
     test/core/test_mesh_validation.cpp
     test/core/test_io.cpp
-    test/core/test_memory_reuse.cpp
+    test/core/test_frame_memory.cpp
     test/core/test_tum_frames.cpp
     test/core/test_rounding_repair.cpp
     test/core/test_block_simplification.cpp

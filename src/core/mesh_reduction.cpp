@@ -9,6 +9,7 @@
 #include <Eigen/Geometry>
 
 #include "polyhedral_exploration/core/flat_block_coarsening.h"
+#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/hole_triangulation.h"
 #include "polyhedral_exploration/core/indexed_min_heap.h"
 #include "polyhedral_exploration/core/stage_clock.h"
@@ -725,7 +726,7 @@ class Reducer {
     uint32_t touched_pass = 0;  // pass in which its ring last changed
     uint32_t dirty = 0;         // 1 while a touched vertex awaits re-evaluation
   };
-  std::vector<VertexState> state_;
+  FrameBuffer<VertexState> state_;
   std::vector<int> band_list_, pass_list_, tile_next_, touched_list_;
   std::vector<uint64_t> keys_;  // (tile, vertex) of a band, sorted
   uint32_t pass_ = 0;
@@ -734,7 +735,7 @@ class Reducer {
   int current_tile_ = -1;
   const int tiles_per_row_ = (mesh_.width() + (1 << kTileShift) - 1) >> kTileShift;
   std::vector<uint8_t> current_type_;    // type of the face now covering each full-res sample
-  std::vector<VertexQuadric> quadrics_;  // quadric method only
+  FrameBuffer<VertexQuadric> quadrics_;  // quadric method only
   float offset_x_[VertexQuadric::kMaxOffsets], offset_y_[VertexQuadric::kMaxOffsets],
       offset_z_[VertexQuadric::kMaxOffsets];
   int collapse_apex_ = -1;  // ring position v collapsed onto, -1: ear clipped

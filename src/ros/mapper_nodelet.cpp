@@ -24,7 +24,7 @@
 #include "polyhedral_exploration/ScanStats.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
-#include "polyhedral_exploration/core/memory_reuse.h"
+#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/ros/mapper_parameters.h"

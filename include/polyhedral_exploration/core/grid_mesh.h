@@ -21,6 +21,7 @@
 #include <Eigen/Core>
 
 #include "polyhedral_exploration/core/face_type.h"
+#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/scan_grid.h"
 
 namespace polyhedral_exploration {
@@ -210,8 +211,8 @@ class GridMesh {
   int column_offset_ = 0;
   int row_offset_ = 0;
   PinholeIntrinsics intrinsics_;
-  std::vector<Vertex> vertices_;
-  std::vector<Face> faces_;
+  FrameBuffer<Vertex> vertices_;
+  FrameBuffer<Face> faces_;
   std::vector<uint8_t> original_face_types_;
   std::vector<int32_t> free_faces_;
   int live_vertices_ = 0;
