@@ -616,8 +616,8 @@ class Reducer {
   bool deferTypeChange(int v, long delta) {
     const double filed = state_[v].value;
     if (filed >= kMaxDeferredValue) return false;
-    // Just above v's band (1% over its width: the band boundaries are approximate logarithms; the
-    // exact order moves it up 1%), and above the ties.
+    // Just above v's band (1% beyond its upper edge: the band boundaries are approximate
+    // logarithms; in the exact order, value_band 0, up by about 2%), and above the ties.
     const double next_value = filed * (1.0 + std::max(config_.value_band, 0.01)) * 1.01 + 1e-9;
     double deferred = type_change_cost_ * delta;
     if (deferred <= next_value) {

@@ -101,7 +101,8 @@ TEST(TumFrames, EveryShippedFrameBecomesAValidTypedSolid) {
 
 // Budget pacing (ReductionConfig::pace_type_budget) spends the type-change budget on the removals
 // that change fewest faces: frames whose budget ran out above the face target come nearer to it,
-// none goes above where it was or above the target, and the budget still holds.
+// none ends above both the face count it had without pacing and the target, and the budget
+// still holds.
 TEST(TumFrames, PacedTypeBudgetBringsFramesNearerTheFaceTarget) {
   const auto files = tumDepthFiles();
   pe::ScanToPolyhedronConfig paced;
