@@ -39,6 +39,7 @@ add_library(${PROJECT_NAME}_core
   src/core/contribution.cpp
   src/core/depth_image.cpp
   src/core/depth_refit.cpp
+  src/core/edge_flipping.cpp
   src/core/flat_block_coarsening.cpp
   src/core/frame_memory.cpp
   src/core/free_space_geometry.cpp
@@ -123,6 +124,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_hole_triangulation.cpp
     test/core/test_scan_grid.cpp
     test/core/test_grid_mesh.cpp
+    test/core/test_edge_flipping.cpp
     test/core/test_flat_block_coarsening.cpp
     test/core/test_mesh_reduction.cpp
     test/core/test_scan_polyhedron.cpp

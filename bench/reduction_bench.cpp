@@ -144,12 +144,18 @@ struct OursRun {
   pe::SurfaceDistance error;
 };
 
-// flat_blocks = false: the reduction without its flat-block step (every vertex through the queue).
+// Our pipeline with one of its steps left out, to show what the step is worth.
+struct OursVariant {
+  bool flat_blocks = true;  // false: every vertex through the queue
+  bool edge_flips = true;   // false: the reduction's own diagonals
+};
+
 OursRun runOurs(const pe::DepthImage& depth, const pe::PinholeIntrinsics& k, int target, int repeat,
-                bool flat_blocks = true) {
+                const OursVariant& variant = OursVariant()) {
   pe::ScanToPolyhedronConfig config;
   config.reduction.target_faces = target;
-  if (!flat_blocks) config.reduction.flat_block_tolerance = 0.0;
+  if (!variant.flat_blocks) config.reduction.flat_block_tolerance = 0.0;
+  config.flipping.flip_edges = variant.edge_flips;
   config.reduction.limit = std::numeric_limits<double>::infinity();
   OursRun run;
   for (int r = 0; r < repeat; ++r) {
@@ -208,6 +214,8 @@ void writeOurs(pe::JsonWriter& json, const std::string& method, const std::strin
       .field("prepare", run.best.prepare_ms)
       .field("triangulate", run.best.triangulate_ms)
       .field("reduce", run.best.reduce_ms)
+      .field("flip", run.best.flip_ms)
+      .field("refit", run.best.refit_ms)
       .field("polyhedron", run.best.polyhedron_ms)
       .field("transform", run.best.transform_ms)
       .endObject();
@@ -254,8 +262,13 @@ int measure(int argc, char** argv) {
     writeOurs(json, "ours", "total", target, runOurs(depth, k, target, repeat));
     writeOurs(json, "ours", "surface", target,
               runOurs(depth, k, targetForSurfaceFaces(depth, k, target), repeat));
+    OursVariant without_flat_blocks, without_flips;
+    without_flat_blocks.flat_blocks = false;
+    without_flips.edge_flips = false;
     writeOurs(json, "ours_without_flat_blocks", "total", target,
-              runOurs(depth, k, target, repeat, false));
+              runOurs(depth, k, target, repeat, without_flat_blocks));
+    writeOurs(json, "ours_without_edge_flips", "total", target,
+              runOurs(depth, k, target, repeat, without_flips));
     for (const char* policy : {"cgal_garland_heckbert", "cgal_lindstrom_turk"}) {
       double best_ms = std::numeric_limits<double>::infinity();
       pe::Polyhedron result;

@@ -18,6 +18,8 @@ occlusion_min_faces: 40       # ... in connected groups of at least this many fa
 max_type_change: 0.01         # share of faces whose type the reduction may change
 type_change_cost: 0.0         # metres per face moved across a type boundary (removal order)
 pace_type_budget: false       # true: spend the type-change budget no faster than the faces approach the target
+far_frontier_weight: 1.0      # weight of frontier-far faces in the quadric error, against 1 for observed ones
+flip_edges: false             # true: flip obstacle edges where the other diagonal fits the points better
 value_band: 0.3               # remove vertices within a factor 1 + this of the lowest value
 flat_block_tolerance: 0.005   # metres: flat blocks of up to 16x16 pixels first (0: off)
 

@@ -246,6 +246,37 @@ void GridMesh::removeVertex(int v, const VertexRing& ring, const std::vector<Hol
   live_faces_ += m - k;
 }
 
+bool GridMesh::flipEdge(int f, int i) {
+  const int g = faces_[f].neighbors[i];
+  if (g < 0) return false;
+  int j = 0;
+  while (faces_[g].neighbors[j] != f) ++j;
+  const int a = faces_[f].vertices[i], b = faces_[f].vertices[kNext[i]];
+  const int c = faces_[f].vertices[kPrevious[i]], d = faces_[g].vertices[j];
+  if (orient2d(pixel(a), pixel(b), pixel(d)) <= 0 || orient2d(pixel(a), pixel(d), pixel(c)) <= 0) {
+    return false;
+  }
+  const int across_ca = faces_[f].neighbors[kNext[i]],
+            across_ab = faces_[f].neighbors[kPrevious[i]];
+  const int across_bd = faces_[g].neighbors[kNext[j]],
+            across_dc = faces_[g].neighbors[kPrevious[j]];
+  faces_[f].vertices = {a, b, d};
+  faces_[f].neighbors = {across_bd, g, across_ab};
+  faces_[g].vertices = {a, d, c};
+  faces_[g].neighbors = {across_dc, across_ca, f};
+  auto redirect = [this](int face, int from, int to) {
+    if (face < 0) return;
+    for (int32_t& n : faces_[face].neighbors) {
+      if (n == from) n = to;
+    }
+  };
+  redirect(across_bd, g, f);
+  redirect(across_ca, f, g);
+  vertices_[b].face = f;  // b and c each lost one face
+  vertices_[c].face = g;
+  return true;
+}
+
 void GridMesh::retile(const std::vector<std::array<int32_t, 3>>& faces,
                       const std::vector<FaceType>& types) {
   if (faces.size() != types.size()) throw std::invalid_argument("retile: one type per face");

@@ -28,6 +28,9 @@ void ReductionConfig::validate() const {
   if (!(type_change_cost >= 0.0 && type_change_cost <= 1.0)) {
     throw std::invalid_argument("type_change_cost must be in [0, 1] metres per face sample");
   }
+  if (!(far_frontier_weight >= 0.0 && far_frontier_weight <= 1.0)) {
+    throw std::invalid_argument("far_frontier_weight must be in [0, 1]");
+  }
   if (!(flat_block_tolerance >= 0.0 && flat_block_tolerance <= 1.0)) {
     throw std::invalid_argument("flat_block_tolerance must be in [0, 1] metres");
   }
@@ -86,7 +89,7 @@ class Reducer {
     for (int s = 0; s < mesh_.originalFaceCount(); ++s) {
       current_type_[s] = static_cast<uint8_t>(mesh_.originalFaceType(s));
     }
-    if (method_ == ContributionMethod::kQuadric) initialiseQuadrics();
+    if (method_ == ContributionMethod::kQuadric) initialiseQuadrics(config.far_frontier_weight);
     type_change_budget_ = static_cast<long>(config.max_type_change * mesh_.originalFaceCount());
     pace_ = config.pace_type_budget && config.target_faces > 0 && type_change_budget_ > 0 &&
             mesh_.faceCount() > config.target_faces;
@@ -119,9 +122,12 @@ class Reducer {
   }
 
  private:
-  // Every vertex starts with the planes of its faces, a third of each face's area.
-  void initialiseQuadrics() {
+  // Every vertex starts with the planes of its faces, a third of each face's area; a frontier-far
+  // face's squared distances count far_frontier_weight times (its area counts in full, so the RMS
+  // distances of a vertex with far faces only scale by the weight's root).
+  void initialiseQuadrics(double far_frontier_weight) {
     quadrics_.assign(mesh_.vertexSlots(), VertexQuadric());
+    const float far_scale = static_cast<float>(std::sqrt(far_frontier_weight));
     for (int f = 0; f < mesh_.faceSlots(); ++f) {
       if (!mesh_.faceAlive(f)) continue;
       const auto& fv = mesh_.faceVertices(f);
@@ -129,7 +135,9 @@ class Reducer {
           (mesh_.point(fv[1]) - mesh_.point(fv[0])).cross(mesh_.point(fv[2]) - mesh_.point(fv[0]));
       const float twice_area = normal.norm();
       if (!(twice_area > 0.0f)) continue;
-      for (int v : fv) quadrics_[v].addPlaneThroughCentre(normal / twice_area, twice_area / 6.0f);
+      const float scale = mesh_.faceType(f) == FaceType::kFrontierFar ? far_scale : 1.0f;
+      const Eigen::Vector3f weighted_normal = normal / twice_area * scale;
+      for (int v : fv) quadrics_[v].addPlaneThroughCentre(weighted_normal, twice_area / 6.0f);
     }
   }
 

@@ -10,6 +10,7 @@ void ScanToPolyhedronConfig::validate() const {
   preparation.validate();
   typing.validate();
   reduction.validate();
+  flipping.validate();
   refit.validate();
 }
 
@@ -37,6 +38,8 @@ ScanPolyhedronResult scanToPolyhedron(const DepthImage& depth, const PinholeIntr
   result.times.triangulate_ms = clock.lapMs();
   result.reduction = reduceGridMesh(&mesh, config.reduction);
   result.times.reduce_ms = clock.lapMs();
+  result.flipping = flipEdgesToFitSurface(&mesh, config.flipping);
+  result.times.flip_ms = clock.lapMs();
   result.refit = refitDepths(&mesh, config.refit);
   result.times.refit_ms = clock.lapMs();
   result.polyhedron = buildScanPolyhedron(mesh, config.connect_origin);

@@ -55,6 +55,10 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   readDouble(nh, "type_change_cost", &c.reduction.type_change_cost);
   scan.pace_type_budget_given = nh.hasParam("pace_type_budget");
   read(nh, "pace_type_budget", &c.reduction.pace_type_budget);
+  scan.flip_edges_given = nh.hasParam("flip_edges");
+  read(nh, "flip_edges", &c.flipping.flip_edges);
+  scan.far_frontier_weight_given = nh.hasParam("far_frontier_weight");
+  readDouble(nh, "far_frontier_weight", &c.reduction.far_frontier_weight);
   readDouble(nh, "value_band", &c.reduction.value_band);
   readDouble(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
   scan.frontier_distance_given = nh.hasParam("frontier_distance");

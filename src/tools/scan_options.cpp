@@ -20,6 +20,8 @@ enum LongOnly {
   kMaxTypeChange,
   kTypeChangeCost,
   kPaceTypeBudget,
+  kFlipEdges,
+  kFarFrontierWeight,
   kMinDepth,
   kValueBand,
   kFlatBlockTolerance,
@@ -52,6 +54,8 @@ void ScanOptions::finishForMap() {
     config.preparation.bound_missing_within = kMapScanBoundMissingWithin;
   }
   if (!pace_type_budget_given) config.reduction.pace_type_budget = kMapScanPaceTypeBudget;
+  if (!flip_edges_given) config.flipping.flip_edges = kMapScanFlipEdges;
+  if (!far_frontier_weight_given) config.reduction.far_frontier_weight = kMapScanFarFrontierWeight;
 }
 
 void appendScanLongOptions(std::vector<option>* options) {
@@ -71,6 +75,8 @@ void appendScanLongOptions(std::vector<option>* options) {
       {"max-type-change", required_argument, nullptr, kMaxTypeChange},
       {"type-change-cost", required_argument, nullptr, kTypeChangeCost},
       {"pace-type-budget", required_argument, nullptr, kPaceTypeBudget},
+      {"flip-edges", required_argument, nullptr, kFlipEdges},
+      {"far-frontier-weight", required_argument, nullptr, kFarFrontierWeight},
       {"min-depth", required_argument, nullptr, kMinDepth},
       {"value-band", required_argument, nullptr, kValueBand},
       {"flat-block-tolerance", required_argument, nullptr, kFlatBlockTolerance},
@@ -160,6 +166,14 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
       config.reduction.pace_type_budget = parseFlagOption("--pace-type-budget", argument);
       options->pace_type_budget_given = true;
       return true;
+    case kFlipEdges:
+      config.flipping.flip_edges = parseFlagOption("--flip-edges", argument);
+      options->flip_edges_given = true;
+      return true;
+    case kFarFrontierWeight:
+      config.reduction.far_frontier_weight = parseDoubleOption("--far-frontier-weight", argument);
+      options->far_frontier_weight_given = true;
+      return true;
     case kFlatBlockTolerance:
       config.reduction.flat_block_tolerance = parseDoubleOption("--flat-block-tolerance", argument);
       return true;
@@ -222,6 +236,16 @@ std::string scanOptionsHelp() {
          "                            faster than the faces approach the target (default " +
          std::to_string(c.reduction.pace_type_budget ? 1 : 0) + "; for maps " +
          std::to_string(kMapScanPaceTypeBudget ? 1 : 0) +
+         ")\n"
+         "      --flip-edges 0|1      1: flip the shared edge of two obstacle faces where the\n"
+         "                            other diagonal fits the measured points better (default " +
+         std::to_string(c.flipping.flip_edges ? 1 : 0) + "; for maps " +
+         std::to_string(kMapScanFlipEdges ? 1 : 0) +
+         ")\n"
+         "      --far-frontier-weight W  weight of frontier-far faces in the quadric error (-m "
+         "3),\n"
+         "                            against 1 for observed ones (default " +
+         num(c.reduction.far_frontier_weight) + "; for maps " + num(kMapScanFarFrontierWeight) +
          ")\n"
          "      --value-band B        remove vertices within a factor 1+B of the lowest value\n"
          "                            together, in sweeps (default " +

@@ -155,11 +155,12 @@ int run(const Arguments& args) {
       "%d frontier-occlusion\n",
       poly.vertexCount(), poly.faceCount(), counts[0], counts[1], counts[2], counts[3]);
   std::printf(
-      "  time        load %.1f ms | prepare %.1f, triangulate %.1f, reduce %.1f, refit %.1f, "
+      "  time        load %.1f ms | prepare %.1f, triangulate %.1f, reduce %.1f, flip %.1f, "
+      "refit %.1f, "
       "polyhedron %.1f, transform %.1f = %.1f ms\n",
       load_ms, result.times.prepare_ms, result.times.triangulate_ms, result.times.reduce_ms,
-      result.times.refit_ms, result.times.polyhedron_ms, result.times.transform_ms,
-      result.times.total());
+      result.times.flip_ms, result.times.refit_ms, result.times.polyhedron_ms,
+      result.times.transform_ms, result.times.total());
   if (args.evaluate) {
     std::printf(
         "  quality     error rms %.2f mm, max %.1f mm over %zu points; type agreement "
@@ -191,6 +192,8 @@ int run(const Arguments& args) {
         .field("max_type_change", cfg.reduction.max_type_change)
         .field("type_change_cost", cfg.reduction.type_change_cost)
         .field("pace_type_budget", cfg.reduction.pace_type_budget)
+        .field("far_frontier_weight", cfg.reduction.far_frontier_weight)
+        .field("flip_edges", cfg.flipping.flip_edges)
         .field("flat_block_tolerance", cfg.reduction.flat_block_tolerance)
         .field("min_depth", cfg.preparation.min_depth)
         .field("fx", args.scan.intrinsics.fx)
@@ -205,6 +208,7 @@ int run(const Arguments& args) {
         .field("prepare", result.times.prepare_ms)
         .field("triangulate", result.times.triangulate_ms)
         .field("reduce", result.times.reduce_ms)
+        .field("flip", result.times.flip_ms)
         .field("refit", result.times.refit_ms)
         .field("polyhedron", result.times.polyhedron_ms)
         .field("transform", result.times.transform_ms)
@@ -230,6 +234,13 @@ int run(const Arguments& args) {
         .field("type_change_cost_m", red.type_change_cost)
         .field("type_changed_samples", red.type_changed_samples)
         .field("triangulation_refused", red.triangulation_refused)
+        .endObject();
+    json.key("edge_flips")
+        .beginObject()
+        .field("flips", result.flipping.flips)
+        .field("edges_checked", result.flipping.edges_checked)
+        .field("misfit_before_m2", result.flipping.misfit_before_m2)
+        .field("misfit_after_m2", result.flipping.misfit_after_m2)
         .endObject();
     json.key("polyhedron")
         .beginObject()

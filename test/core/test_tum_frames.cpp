@@ -75,6 +75,18 @@ FrameCheck checkFrame(const std::string& path, const pe::ScanToPolyhedronConfig&
   return check;
 }
 
+// The defaults, stopping at `target` grid faces only.
+pe::ScanToPolyhedronConfig faceTargetConfig(int target) {
+  pe::ScanToPolyhedronConfig config;
+  config.reduction.target_faces = target;
+  config.reduction.limit = std::numeric_limits<double>::infinity();
+  return config;
+}
+
+std::string frameAt(const std::string& path, int target) {
+  return fs::path(path).filename().string() + " at " + std::to_string(target);
+}
+
 }  // namespace
 
 TEST(TumFrames, AllShippedFramesAreData) { EXPECT_EQ(tumDepthFiles().size(), 200u); }
@@ -192,6 +204,55 @@ TEST(TumFrames, RefitWeightedByIncidenceFitsTheMeasuredPointsCloser) {
   }
 }
 
+// Edge flips after the reduction: on real frames at both of the thesis's face counts, the reduced
+// surface is nearer the measured points than without them, with the same faces, vertices and type
+// agreement, and the polyhedron stays a valid solid.
+TEST(TumFrames, EdgeFlipsFitTheMeasuredPointsCloser) {
+  const auto files = tumDepthFiles();
+  for (int target : {1294, 20518}) {
+    const pe::ScanToPolyhedronConfig flipped = faceTargetConfig(target);
+    ASSERT_TRUE(flipped.flipping.flip_edges);  // the default
+    pe::ScanToPolyhedronConfig unflipped = flipped;
+    unflipped.flipping.flip_edges = false;
+    for (size_t i = 0; i < files.size(); i += 100) {
+      const std::string what = frameAt(files[i], target);
+      const FrameCheck with = checkFrame(files[i], flipped, true);
+      const FrameCheck without = checkFrame(files[i], unflipped, true);
+      EXPECT_GT(with.result.flipping.flips, 0) << what;
+      EXPECT_LT(with.result.flipping.misfit_after_m2, with.result.flipping.misfit_before_m2)
+          << what;
+      EXPECT_LT(with.error.rms_m, without.error.rms_m) << what;
+      EXPECT_EQ(with.result.reduction.faces_after, without.result.reduction.faces_after) << what;
+      EXPECT_EQ(with.result.polyhedron.vertices.size(), without.result.polyhedron.vertices.size())
+          << what;
+      EXPECT_DOUBLE_EQ(with.agreement, without.agreement) << what;
+      EXPECT_EQ(with.consistency, "") << what;
+      EXPECT_TRUE(with.validity.isValidSolid()) << what << ": " << with.validity.describe();
+    }
+  }
+}
+
+// The far frontier weighed less than observed surface (ReductionConfig::far_frontier_weight): on
+// real frames at both of the thesis's face counts, the faces it frees go to the observed surface,
+// which comes nearer the measured points; the type budget holds and the polyhedron stays valid.
+TEST(TumFrames, ALighterFarFrontierFitsTheObservedSurfaceCloser) {
+  const auto files = tumDepthFiles();
+  for (int target : {1294, 20518}) {
+    const pe::ScanToPolyhedronConfig light = faceTargetConfig(target);
+    ASSERT_LT(light.reduction.far_frontier_weight, 0.1);  // the default
+    pe::ScanToPolyhedronConfig full = light;
+    full.reduction.far_frontier_weight = 1.0;
+    for (size_t i = 0; i < files.size(); i += 100) {
+      const std::string what = frameAt(files[i], target);
+      const FrameCheck with = checkFrame(files[i], light, true);
+      const FrameCheck without = checkFrame(files[i], full, true);
+      EXPECT_LT(with.error.rms_m, without.error.rms_m) << what;
+      EXPECT_GE(with.agreement, 0.99) << what;
+      EXPECT_TRUE(with.validity.isValidSolid()) << what << ": " << with.validity.describe();
+    }
+  }
+}
+
 TEST(TumFrames, TheCloudPathGivesTheSamePolyhedronAsTheDepthPath) {
   const std::string path = tumDepthFile(17);
   const pe::DepthImage depth = pe::readTumDepthPng(path);
@@ -259,6 +320,8 @@ TEST(ScanToPolyhedronCli, BadInputExitsNonZeroWithOneLine) {
       {"--depth " + frame + " --limit abc", 2},
       {"--depth " + frame + " --bogus", 2},
       {"--depth " + frame + " --pace-type-budget 2", 2},
+      {"--depth " + frame + " --flip-edges yes", 2},
+      {"--depth " + frame + " --far-frontier-weight 2", 1},
       {"", 2},
   };
   for (const auto& c : cases) {
@@ -279,9 +342,10 @@ TEST(ScanToPolyhedronCli, WritesAPlyAndStats) {
   EXPECT_TRUE(fs::exists(dir + "/p.ply"));
   std::ifstream stats(dir + "/s.json");
   const std::string json((std::istreambuf_iterator<char>(stats)), std::istreambuf_iterator<char>());
-  for (const char* key : {"\"times_ms\"", "\"reduce\"", "\"faces_before\"", "\"faces_after\"",
-                          "\"error_mm\"", "\"rms\"", "\"max\"", "\"valid_solid\":true",
-                          "\"pace_type_budget\":true", "\"type_deferred\""}) {
+  for (const char* key :
+       {"\"times_ms\"", "\"reduce\"", "\"faces_before\"", "\"faces_after\"", "\"error_mm\"",
+        "\"rms\"", "\"max\"", "\"valid_solid\":true", "\"pace_type_budget\":true",
+        "\"type_deferred\"", "\"flip_edges\":true", "\"edge_flips\"", "\"flip\""}) {
     EXPECT_NE(json.find(key), std::string::npos) << key;
   }
   fs::remove_all(dir);

@@ -168,6 +168,13 @@ class GridMesh {
   // the current ring of v.
   void removeVertex(int v, const VertexRing& ring, const std::vector<HoleFace>& faces);
 
+  // Flips the edge face f shares with its neighbour across the edge opposite its vertex i: faces
+  // (a, b, c) and (d, c, b) become (a, b, d) in slot f and (a, d, c) in the neighbour's slot, each
+  // keeping its slot's type. Returns false, changing nothing, when there is no neighbour there or
+  // the quadrilateral a, b, d, c is not strictly convex in pixel space (a flip would fold the
+  // mesh).
+  bool flipEdge(int f, int i);
+
   // Replaces every face by `faces` (counter-clockwise in pixel space, tiling the pixel rectangle)
   // of the given types, and rebuilds the neighbour links; vertices no face uses are removed. The
   // reference types of the full-resolution faces stay as they are. For bulk surgery such as

@@ -74,6 +74,18 @@ struct ReductionConfig {
   // the target a lower RMS error in 8 of the 10 frames. At 20,518 faces it changes nothing.
   // Map scans keep it off (kMapScanPaceTypeBudget in tools/scan_options.h says why).
   bool pace_type_budget = true;
+  // Quadric method: weight of frontier-far faces in the squared error, against 1 for observed
+  // faces. The far frontier is not measured (missing data re-projected to the frontier distance,
+  // Eq. 5.1), and wherever the reduction moves it, the free space it bounds stays within the
+  // frontier distance along every ray (inverse depth is affine over a pixel-space face). 0.04 is
+  // (1 cm / 5 cm)^2, the ratio of the map's obstacle and frontier simplification tolerances: a
+  // 5 cm move of the far frontier counts like a 1 cm move of an observed surface. On the
+  // benchmark's three TUM frames (with edge flips) the faces this frees go to the observed surface:
+  // RMS error 13.17, 9.49, 8.93 -> 12.59, 7.70, 6.55 mm at 1294 faces and 1.99, 1.92, 1.14 ->
+  // 1.75, 1.81, 1.12 mm at 20518; the polyhedron claims less free space (6-12% less volume at 20518
+  // faces, 18-24% on two frames at 1294). Map scans keep 1 (kMapScanFarFrontierWeight in
+  // tools/scan_options.h says why).
+  double far_frontier_weight = 0.04;
   // Relative width of the value bands removed together (see above); 0: exact lowest-first order.
   double value_band = 0.3;
   // Metres. First, blocks of up to 16 x 16 pixels of one type whose points lie within this of one

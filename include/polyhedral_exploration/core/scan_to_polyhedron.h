@@ -8,6 +8,7 @@
 
 #include "polyhedral_exploration/core/depth_image.h"
 #include "polyhedral_exploration/core/depth_refit.h"
+#include "polyhedral_exploration/core/edge_flipping.h"
 #include "polyhedral_exploration/core/grid_mesh.h"
 #include "polyhedral_exploration/core/mesh_reduction.h"
 #include "polyhedral_exploration/core/pinhole_intrinsics.h"
@@ -20,6 +21,7 @@ struct ScanToPolyhedronConfig {
   ScanPreparationConfig preparation;
   GridTypingConfig typing;
   ReductionConfig reduction;
+  EdgeFlipConfig flipping;
   DepthRefitConfig refit;
   bool connect_origin = true;  // false: thesis -o, the open surface instead of a polyhedron
 
@@ -31,11 +33,13 @@ struct ScanStageTimes {
   double prepare_ms = 0.0;      // crop, re-project missing data
   double triangulate_ms = 0.0;  // grid triangulation and face typing
   double reduce_ms = 0.0;       // polygon reduction
+  double flip_ms = 0.0;         // data-dependent edge flips
   double refit_ms = 0.0;        // vertex depths fitted to the measured points
   double polyhedron_ms = 0.0;   // closing faces, compaction
   double transform_ms = 0.0;    // camera -> world
   double total() const {
-    return prepare_ms + triangulate_ms + reduce_ms + refit_ms + polyhedron_ms + transform_ms;
+    return prepare_ms + triangulate_ms + reduce_ms + flip_ms + refit_ms + polyhedron_ms +
+           transform_ms;
   }
 };
 
@@ -43,6 +47,7 @@ struct ScanPolyhedronResult {
   Polyhedron polyhedron;  // world frame (camera frame for an identity pose)
   ScanStageTimes times;
   ReductionReport reduction;  // grid mesh counts before and after, stop reason, type agreement
+  EdgeFlipReport flipping;
   DepthRefitReport refit;
   int valid_pixels = 0;  // measured pixels after cropping
 };

@@ -23,13 +23,16 @@ struct ScanOptions {
   bool crop_dead_border_given = false;
   bool bound_missing_within_given = false;
   bool pace_type_budget_given = false;
+  bool flip_edges_given = false;
+  bool far_frontier_weight_given = false;
 
   // Default stop rule: the contribution limit, unless only --target-faces was given; a tool may
   // default to a face target instead (default_target_faces > 0) when neither was given.
   void finish(int default_target_faces = 0);
   // The defaults of scans that go into a map (build_map, the mapper nodelet), where neither stop
   // rule nor frontier distance was given: kMapScanTargetFaces and kMapScanFrontierDistance; and
-  // kMapScanCropDeadBorder, kMapScanBoundMissingWithin and kMapScanPaceTypeBudget unless given.
+  // kMapScanCropDeadBorder, kMapScanBoundMissingWithin, kMapScanPaceTypeBudget,
+  // kMapScanFlipEdges and kMapScanFarFrontierWeight unless given.
   // (Map scans use the
   // flat-block step as single scans do: build_map on the shipped frames, 10,440 faces and 0 failed
   // unions with it, 10,476 and 0 with --flat-block-tolerance 0; scan ~140 against ~430 ms.)
@@ -62,6 +65,16 @@ constexpr int kMapScanBoundMissingWithin = 32;
 // way); 4,164 against 4,510 faces with --every 2, 6,090 against 6,044 with --keyframe-distance
 // 0.05.
 constexpr bool kMapScanPaceTypeBudget = false;
+// The map's scans keep the reduction's own diagonals (EdgeFlipConfig::flip_edges off). Flips fit
+// each scan closer to its points but give longer, thinner faces that the unions cut more: on all
+// shipped frames 5,244 against 4,752 map faces, 16,666 against 14,975 vertices cut by the unions.
+constexpr bool kMapScanFlipEdges = false;
+// The map's scans weigh their far frontier like observed surface (ReductionConfig::
+// far_frontier_weight 1). With most missing data bounded at the depth around it
+// (kMapScanBoundMissingWithin), a map scan's far faces are frontiers next to obstacles, and
+// weighing them less gives no better map: 4,956 faces at 0.04 and 4,642 at 0.2 against 4,752 on
+// all shipped frames, with as many vertices cut by the unions (15,724 and 15,955 against 14,975).
+constexpr double kMapScanFarFrontierWeight = 1.0;
 
 // getopt short options of the scan switches.
 extern const char kScanShortOptions[];
