@@ -119,6 +119,7 @@ if(CATKIN_ENABLE_TESTING)
   set(PE_TUM_DIR "${PE_REPO_ROOT}/../shared/data/tum/rgbd_dataset_freiburg1_xyz")
   catkin_add_gtest(test_core
     test/core/test_main.cpp
+    test/core/test_config_files.cpp
     test/core/test_contribution.cpp
     test/core/test_indexed_min_heap.cpp
     test/core/test_hole_triangulation.cpp
@@ -143,6 +144,7 @@ if(CATKIN_ENABLE_TESTING)
   target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_tools)
   target_compile_definitions(test_core PRIVATE
     PE_TUM_DIR="${PE_TUM_DIR}"
+    PE_CONFIG_DIR="${PE_REPO_ROOT}/config"
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
     PE_PLAN_PATH="$<TARGET_FILE:plan_path>"
     PE_BUILD_MAP="$<TARGET_FILE:build_map>")
