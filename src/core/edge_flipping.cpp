@@ -86,7 +86,8 @@ EdgeFlipReport flipEdgesToFitSurface(GridMesh* mesh, const EdgeFlipConfig& confi
     int face;
     int edge;
   };
-  std::vector<double> misfit(mesh->faceSlots(), 0.0);
+  // By face slot: as many slots as the full-resolution mesh had faces.
+  FrameBuffer<double> misfit(mesh->faceSlots(), 0.0);
   std::vector<Candidate> stack;
   for (int f = 0; f < mesh->faceSlots(); ++f) {
     if (!isObstacle(f)) continue;
@@ -109,17 +110,10 @@ EdgeFlipReport flipEdgesToFitSurface(GridMesh* mesh, const EdgeFlipConfig& confi
   while (!stack.empty() && report.flips < max_flips) {
     const auto [f, i] = stack.back();
     stack.pop_back();
-    const int g = mesh->faceNeighbors(f)[i];
-    if (!isObstacle(g)) continue;
-    int j = 0;
-    while (mesh->faceNeighbors(g)[j] != f) ++j;
-    // f = (a, b, c) and g = (d, c, b), both counter-clockwise, share edge b-c.
-    const auto& fv = mesh->faceVertices(f);
-    const int a = fv[i], b = fv[(i + 1) % 3], c = fv[(i + 2) % 3];
-    const int d = mesh->faceVertices(g)[j];
-    const PixelPoint pa = mesh->pixel(a), pb = mesh->pixel(b), pc = mesh->pixel(c),
-                     pd = mesh->pixel(d);
-    if (orient2d(pa, pb, pd) <= 0 || orient2d(pa, pd, pc) <= 0) continue;  // not convex
+    const GridMesh::EdgeQuad quad = mesh->edgeQuad(f, i);
+    const int g = quad.neighbour;
+    if (!isObstacle(g) || !quad.convex) continue;
+    const int a = quad.a, b = quad.b, c = quad.c, d = quad.d;
     ++report.edges_checked;
     const double flipped_abd = misfitOf(a, b, d), flipped_adc = misfitOf(a, d, c);
     // Strictly better beyond rounding, so that the pass cannot cycle.

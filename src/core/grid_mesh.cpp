@@ -246,16 +246,28 @@ void GridMesh::removeVertex(int v, const VertexRing& ring, const std::vector<Hol
   live_faces_ += m - k;
 }
 
-bool GridMesh::flipEdge(int f, int i) {
+GridMesh::EdgeQuad GridMesh::edgeQuad(int f, int i) const {
+  EdgeQuad quad;
   const int g = faces_[f].neighbors[i];
-  if (g < 0) return false;
+  if (g < 0) return quad;
   int j = 0;
   while (faces_[g].neighbors[j] != f) ++j;
-  const int a = faces_[f].vertices[i], b = faces_[f].vertices[kNext[i]];
-  const int c = faces_[f].vertices[kPrevious[i]], d = faces_[g].vertices[j];
-  if (orient2d(pixel(a), pixel(b), pixel(d)) <= 0 || orient2d(pixel(a), pixel(d), pixel(c)) <= 0) {
-    return false;
-  }
+  quad.a = faces_[f].vertices[i];
+  quad.b = faces_[f].vertices[kNext[i]];
+  quad.c = faces_[f].vertices[kPrevious[i]];
+  quad.d = faces_[g].vertices[j];
+  quad.neighbour = g;
+  quad.neighbour_edge = j;
+  quad.convex = orient2d(pixel(quad.a), pixel(quad.b), pixel(quad.d)) > 0 &&
+                orient2d(pixel(quad.a), pixel(quad.d), pixel(quad.c)) > 0;
+  return quad;
+}
+
+bool GridMesh::flipEdge(int f, int i) {
+  const EdgeQuad quad = edgeQuad(f, i);
+  if (!quad.convex) return false;
+  const int g = quad.neighbour, j = quad.neighbour_edge;
+  const int a = quad.a, b = quad.b, c = quad.c, d = quad.d;
   const int across_ca = faces_[f].neighbors[kNext[i]],
             across_ab = faces_[f].neighbors[kPrevious[i]];
   const int across_bd = faces_[g].neighbors[kNext[j]],

@@ -10,23 +10,24 @@
 namespace polyhedral_exploration {
 namespace {
 
-// Reads `name` into `value` if it is set; a set value of the wrong type is an error (not the
-// default silently).
+// Reads `name` into `value` if it is set, and says whether it was; a set value of the wrong type
+// is an error (not the default silently).
 template <class T>
-void read(const ros::NodeHandle& nh, const std::string& name, T* value) {
-  if (!nh.hasParam(name)) return;
+bool read(const ros::NodeHandle& nh, const std::string& name, T* value) {
+  if (!nh.hasParam(name)) return false;
   if (!nh.getParam(name, *value)) {
     throw std::invalid_argument("parameter ~" + name + " has the wrong type");
   }
+  return true;
 }
 
-void readDouble(const ros::NodeHandle& nh, const std::string& name, double* value) {
-  if (!nh.hasParam(name)) return;
+bool readDouble(const ros::NodeHandle& nh, const std::string& name, double* value) {
+  if (!nh.hasParam(name)) return false;
   int as_int = 0;
-  if (nh.getParam(name, *value)) return;
+  if (nh.getParam(name, *value)) return true;
   if (nh.getParam(name, as_int)) {  // "1" in a launch file is an int
     *value = as_int;
-    return;
+    return true;
   }
   throw std::invalid_argument("parameter ~" + name + " must be a number");
 }
@@ -45,28 +46,23 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   readDouble(nh, "min_depth", &c.preparation.min_depth);
   read(nh, "fill_holes", &c.preparation.fill_holes);
   read(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
-  scan.bound_missing_within_given = nh.hasParam("bound_missing_within");
-  read(nh, "bound_missing_within", &c.preparation.bound_missing_within);
-  scan.crop_dead_border_given = nh.hasParam("crop_dead_border");
-  read(nh, "crop_dead_border", &c.preparation.crop_dead_border);
+  scan.bound_missing_within_given =
+      read(nh, "bound_missing_within", &c.preparation.bound_missing_within);
+  scan.crop_dead_border_given = read(nh, "crop_dead_border", &c.preparation.crop_dead_border);
   readDouble(nh, "occlusion_angle", &c.typing.occlusion_angle);
   read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
   readDouble(nh, "max_type_change", &c.reduction.max_type_change);
   readDouble(nh, "type_change_cost", &c.reduction.type_change_cost);
-  scan.pace_type_budget_given = nh.hasParam("pace_type_budget");
-  read(nh, "pace_type_budget", &c.reduction.pace_type_budget);
-  scan.flip_edges_given = nh.hasParam("flip_edges");
-  read(nh, "flip_edges", &c.flipping.flip_edges);
-  scan.far_frontier_weight_given = nh.hasParam("far_frontier_weight");
-  readDouble(nh, "far_frontier_weight", &c.reduction.far_frontier_weight);
+  scan.pace_type_budget_given = read(nh, "pace_type_budget", &c.reduction.pace_type_budget);
+  scan.flip_edges_given = read(nh, "flip_edges", &c.flipping.flip_edges);
+  scan.far_frontier_weight_given =
+      readDouble(nh, "far_frontier_weight", &c.reduction.far_frontier_weight);
   readDouble(nh, "value_band", &c.reduction.value_band);
   readDouble(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
-  scan.frontier_distance_given = nh.hasParam("frontier_distance");
-  readDouble(nh, "frontier_distance", &c.preparation.frontier_distance);
-  scan.limit_given = nh.hasParam("limit");
-  readDouble(nh, "limit", &c.reduction.limit);
-  scan.target_faces_given = nh.hasParam("target_faces");
-  read(nh, "target_faces", &c.reduction.target_faces);
+  scan.frontier_distance_given =
+      readDouble(nh, "frontier_distance", &c.preparation.frontier_distance);
+  scan.limit_given = readDouble(nh, "limit", &c.reduction.limit);
+  scan.target_faces_given = read(nh, "target_faces", &c.reduction.target_faces);
   scan.finishForMap();
   p.scan = scan.config;
 

@@ -168,11 +168,20 @@ class GridMesh {
   // the current ring of v.
   void removeVertex(int v, const VertexRing& ring, const std::vector<HoleFace>& faces);
 
-  // Flips the edge face f shares with its neighbour across the edge opposite its vertex i: faces
-  // (a, b, c) and (d, c, b) become (a, b, d) in slot f and (a, d, c) in the neighbour's slot, each
-  // keeping its slot's type. Returns false, changing nothing, when there is no neighbour there or
-  // the quadrilateral a, b, d, c is not strictly convex in pixel space (a flip would fold the
-  // mesh).
+  // The quadrilateral around the edge face f shares with its neighbour across the edge opposite
+  // its vertex i: f = (a, b, c) and the neighbour g = (d, c, b), both counter-clockwise. `convex`:
+  // strictly convex in pixel space, so that the edge can flip to a-d; false without a neighbour.
+  struct EdgeQuad {
+    int32_t a = -1, b = -1, c = -1, d = -1;
+    int32_t neighbour = -1;       // g
+    int32_t neighbour_edge = -1;  // the edge of g opposite d
+    bool convex = false;
+  };
+  EdgeQuad edgeQuad(int f, int i) const;
+
+  // Flips that edge: (a, b, c) becomes (a, b, d) in slot f and (d, c, b) becomes (a, d, c) in the
+  // neighbour's slot, each keeping its slot's type. Returns false, changing nothing, unless the
+  // quadrilateral is convex (a flip would fold the mesh).
   bool flipEdge(int f, int i);
 
   // Replaces every face by `faces` (counter-clockwise in pixel space, tiling the pixel rectangle)
