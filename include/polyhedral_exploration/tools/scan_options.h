@@ -66,8 +66,10 @@ constexpr int kMapScanBoundMissingWithin = 32;
 // 0.05.
 constexpr bool kMapScanPaceTypeBudget = false;
 // The map's scans keep the reduction's own diagonals (EdgeFlipConfig::flip_edges off). Flips fit
-// each scan closer to its points but give longer, thinner faces that the unions cut more: on all
-// shipped frames 5,244 against 4,752 map faces, 16,666 against 14,975 vertices cut by the unions.
+// each scan closer to its points but give longer, thinner faces (on every 40th shipped frame with
+// the map scans' settings: 11-18% more obstacle edge length, 14% -> 20% of the obstacle faces
+// with an aspect ratio above 10), which the unions cut more: on all shipped frames 5,244 against
+// 4,752 map faces, 16,666 against 14,975 vertices cut by the unions.
 constexpr bool kMapScanFlipEdges = false;
 // The map's scans weigh their far frontier like observed surface (ReductionConfig::
 // far_frontier_weight 1). With most missing data bounded at the depth around it
