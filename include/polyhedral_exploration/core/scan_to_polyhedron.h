@@ -1,5 +1,6 @@
-// Scan -> polyhedron in one call (thesis Scenario 2): prepare the grid, triangulate, reduce, close
-// to the camera origin, move into the world frame.
+// Scan -> polyhedron in one call (thesis Scenario 2): prepare the grid, triangulate, reduce, flip
+// edges to fit the measured points, refit the vertex depths, close to the camera origin, move into
+// the world frame.
 #pragma once
 
 #include <vector>
