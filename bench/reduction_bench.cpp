@@ -209,16 +209,9 @@ void writeOurs(pe::JsonWriter& json, const std::string& method, const std::strin
       .field("stop_reason", run.stop_reason)
       .field("type_agreement", run.type_agreement)
       .field("time_ms", run.best.total());
-  json.key("stage_ms")
-      .beginObject()
-      .field("prepare", run.best.prepare_ms)
-      .field("triangulate", run.best.triangulate_ms)
-      .field("reduce", run.best.reduce_ms)
-      .field("flip", run.best.flip_ms)
-      .field("refit", run.best.refit_ms)
-      .field("polyhedron", run.best.polyhedron_ms)
-      .field("transform", run.best.transform_ms)
-      .endObject();
+  json.key("stage_ms").beginObject();
+  run.best.forEachStage([&json](const char* stage, double ms) { json.field(stage, ms); });
+  json.endObject();
   writeError(json, run.error);
   json.endObject();
 }

@@ -101,12 +101,6 @@ EdgeFlipReport flipEdgesToFitSurface(GridMesh* mesh, const EdgeFlipConfig& confi
     }
   }
   const int64_t max_flips = static_cast<int64_t>(config.max_flips_per_face) * obstacle_faces;
-  auto enqueueEdgeTo = [&](int f, int neighbour) {
-    if (f < 0 || neighbour < 0 || !isObstacle(neighbour)) return;
-    for (int i = 0; i < 3; ++i) {
-      if (mesh->faceNeighbors(f)[i] == neighbour) stack.push_back({f, i});
-    }
-  };
   while (!stack.empty() && report.flips < max_flips) {
     const auto [f, i] = stack.back();
     stack.pop_back();
@@ -123,9 +117,10 @@ EdgeFlipReport flipEdgesToFitSurface(GridMesh* mesh, const EdgeFlipConfig& confi
     misfit[f] = flipped_abd;              // slot f is now (a, b, d), slot g (a, d, c)
     misfit[g] = flipped_adc;
     ++report.flips;
-    for (int e = 0; e < 3; ++e) {
-      if (mesh->faceNeighbors(f)[e] != g) enqueueEdgeTo(f, mesh->faceNeighbors(f)[e]);
-      if (mesh->faceNeighbors(g)[e] != f) enqueueEdgeTo(g, mesh->faceNeighbors(g)[e]);
+    for (int e = 0; e < 3; ++e) {  // the outer edges, to other obstacle faces
+      const int across_f = mesh->faceNeighbors(f)[e], across_g = mesh->faceNeighbors(g)[e];
+      if (across_f != g && isObstacle(across_f)) stack.push_back({f, e});
+      if (across_g != f && isObstacle(across_g)) stack.push_back({g, e});
     }
   }
   for (int f = 0; f < mesh->faceSlots(); ++f) {

@@ -154,13 +154,13 @@ int run(const Arguments& args) {
       "  polyhedron  %d vertices, %d faces: %d obstacle, %d frontier-far, %d frontier-side, "
       "%d frontier-occlusion\n",
       poly.vertexCount(), poly.faceCount(), counts[0], counts[1], counts[2], counts[3]);
-  std::printf(
-      "  time        load %.1f ms | prepare %.1f, triangulate %.1f, reduce %.1f, flip %.1f, "
-      "refit %.1f, "
-      "polyhedron %.1f, transform %.1f = %.1f ms\n",
-      load_ms, result.times.prepare_ms, result.times.triangulate_ms, result.times.reduce_ms,
-      result.times.flip_ms, result.times.refit_ms, result.times.polyhedron_ms,
-      result.times.transform_ms, result.times.total());
+  std::printf("  time        load %.1f ms |", load_ms);
+  const char* separator = " ";
+  result.times.forEachStage([&separator](const char* stage, double ms) {
+    std::printf("%s%s %.1f", separator, stage, ms);
+    separator = ", ";
+  });
+  std::printf(" = %.1f ms\n", result.times.total());
   if (args.evaluate) {
     std::printf(
         "  quality     error rms %.2f mm, max %.1f mm over %zu points; type agreement "
@@ -202,18 +202,9 @@ int run(const Arguments& args) {
         .field("cy", args.scan.intrinsics.cy)
         .field("depth_scale", args.scan.depth_scale)
         .endObject();
-    json.key("times_ms")
-        .beginObject()
-        .field("load", load_ms)
-        .field("prepare", result.times.prepare_ms)
-        .field("triangulate", result.times.triangulate_ms)
-        .field("reduce", result.times.reduce_ms)
-        .field("flip", result.times.flip_ms)
-        .field("refit", result.times.refit_ms)
-        .field("polyhedron", result.times.polyhedron_ms)
-        .field("transform", result.times.transform_ms)
-        .field("total", result.times.total())
-        .endObject();
+    json.key("times_ms").beginObject().field("load", load_ms);
+    result.times.forEachStage([&json](const char* stage, double ms) { json.field(stage, ms); });
+    json.field("total", result.times.total()).endObject();
     json.key("grid_mesh")
         .beginObject()
         .field("vertices_before", red.vertices_before)

@@ -38,9 +38,22 @@ struct ScanStageTimes {
   double refit_ms = 0.0;        // vertex depths fitted to the measured points
   double polyhedron_ms = 0.0;   // closing faces, compaction
   double transform_ms = 0.0;    // camera -> world
+  // Calls fn(name, milliseconds) for every stage in pipeline order, by the names the stats use
+  // (the field without "_ms"), so that every report lists the same stages.
+  template <class Fn>
+  void forEachStage(Fn&& fn) const {
+    fn("prepare", prepare_ms);
+    fn("triangulate", triangulate_ms);
+    fn("reduce", reduce_ms);
+    fn("flip", flip_ms);
+    fn("refit", refit_ms);
+    fn("polyhedron", polyhedron_ms);
+    fn("transform", transform_ms);
+  }
   double total() const {
-    return prepare_ms + triangulate_ms + reduce_ms + flip_ms + refit_ms + polyhedron_ms +
-           transform_ms;
+    double sum = 0.0;
+    forEachStage([&sum](const char*, double ms) { sum += ms; });
+    return sum;
   }
 };
 
