@@ -138,6 +138,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_box_clipping.cpp
     test/core/test_triangle_crossing.cpp
     test/core/test_vertex_welding.cpp
+    test/core/test_block_grid.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
   )

@@ -30,26 +30,45 @@ def parse_args():
     return p.parse_args()
 
 
-def read_ply(path):
-    """Vertices (float64) and triangles of a binary little-endian typed polyhedron PLY."""
+def read_ply(path, with_types=False):
+    """Vertices (float64) and triangles (and, with_types, face types) of a binary little-endian typed
+    polyhedron PLY: a scan, or a map (whose vertices and faces also carry block ids)."""
     with open(path, "rb") as f:
-        vertex_props, counts, current = [], {}, None
+        props, counts, current = {"vertex": [], "face": []}, {}, None
         while True:
             line = f.readline().decode().strip()
             if line.startswith("element"):
                 _, current, n = line.split()
                 counts[current] = int(n)
-            elif line.startswith("property") and current == "vertex":
-                vertex_props.append(line.split()[1])
+            elif line.startswith("property list"):
+                props[current].append(("i", "list"))
+            elif line.startswith("property"):
+                _, kind, name = line.split()
+                props[current].append((name, kind))
             elif line == "end_header":
                 break
-        vtype = {"float": "<f4", "double": "<f8", "int": "<i4"}
-        vdt = np.dtype([("p%d" % i, vtype[t]) for i, t in enumerate(vertex_props)])
+        ptype = {"float": "<f4", "double": "<f8", "int": "<i4", "uchar": "u1"}
+        vdt = np.dtype([(name, ptype[kind]) for name, kind in props["vertex"]])
         v = np.frombuffer(f.read(counts["vertex"] * vdt.itemsize), dtype=vdt)
-        xyz = np.stack([v["p0"], v["p1"], v["p2"]], axis=1).astype(np.float64)
-        fdt = np.dtype([("n", "u1"), ("i", "<i4", 3), ("t", "u1")])
-        faces = np.frombuffer(f.read(counts["face"] * fdt.itemsize), dtype=fdt)
-        return xyz, faces["i"].astype(np.uint32)
+        xyz = np.stack([v["x"], v["y"], v["z"]], axis=1).astype(np.float64)
+        fields = []
+        for name, kind in props["face"]:  # triangles: a uchar count, then three int corners
+            fields += [("n", "u1"), ("i", "<i4", 3)] if kind == "list" else [(name, ptype[kind])]
+        faces = np.frombuffer(f.read(counts["face"] * np.dtype(fields).itemsize), dtype=np.dtype(fields))
+        triangles = faces["i"].astype(np.uint32)
+        return (xyz, triangles, faces["type"].copy()) if with_types else (xyz, triangles)
+
+
+FACE_TYPE_NAMES = ("obstacle", "frontier_far", "frontier_side", "frontier_occlusion", "block_wall")
+
+
+def map_composition(path):
+    """Faces and area (m^2) of a map PLY per face type."""
+    xyz, triangles, types = read_ply(path, with_types=True)
+    a, b, c = xyz[triangles[:, 0]], xyz[triangles[:, 1]], xyz[triangles[:, 2]]
+    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    return {name: {"faces": int(np.sum(types == code)), "area_m2": float(area[types == code].sum())}
+            for code, name in enumerate(FACE_TYPE_NAMES)}
 
 
 def quaternion_matrix(qx, qy, qz, qw):
@@ -62,7 +81,8 @@ def observed_surface_voxels(tum, frame_count, voxel_sizes_m, max_frames=0):
     """How much surface the frames see, against which the map's growth is judged: for each voxel
     size, the number of voxels (world frame) that the valid depth points of the first frame_count
     frames fall in, and of all frames. Every second pixel; depth frames get the nearest ground-truth
-    pose within 0.02 s, as build_map does; intrinsics the ROS/TUM default set."""
+    pose within 0.02 s, as build_map does; intrinsics the ROS/TUM default set. Also returns the
+    points of every fourth pixel of all frames (world frame, float32)."""
     from PIL import Image
 
     frames = [l.split() for l in open(os.path.join(tum, "depth.txt")) if l.strip() and not l.startswith("#")]
@@ -70,7 +90,7 @@ def observed_surface_voxels(tum, frame_count, voxel_sizes_m, max_frames=0):
                       if l.strip() and not l.startswith("#")])
     u, v = np.meshgrid(np.arange(0, 640, 2), np.arange(0, 480, 2))
     seen = {size: set() for size in voxel_sizes_m}
-    early, used = {}, 0
+    early, used, sampled = {}, 0, []
     for stamp, name in frames:
         nearest = int(np.argmin(np.abs(truth[:, 0] - float(stamp))))
         if abs(truth[nearest, 0] - float(stamp)) > 0.02:
@@ -82,6 +102,7 @@ def observed_surface_voxels(tum, frame_count, voxel_sizes_m, max_frames=0):
         camera = np.stack([(u[valid] - 319.5) / 525.0 * z, (v[valid] - 239.5) / 525.0 * z, z], axis=1)
         pose = truth[nearest]
         world = camera @ quaternion_matrix(*pose[4:8]).T + pose[1:4]
+        sampled.append(world[((u[valid] % 4) == 0) & ((v[valid] % 4) == 0)].astype(np.float32))
         for size, voxels in seen.items():
             voxels.update(map(tuple, np.unique(np.floor(world / size).astype(np.int64), axis=0)))
         if used == frame_count:
@@ -89,7 +110,53 @@ def observed_surface_voxels(tum, frame_count, voxel_sizes_m, max_frames=0):
         if max_frames and used >= max_frames:
             break
     final = {size: len(voxels) for size, voxels in seen.items()}
-    return (early or final), final
+    return (early or final), final, np.concatenate(sampled)
+
+
+def frontier_on_observed_surface(map_path, points, distance_m=0.02, share=0.9):
+    """The map's frontier regions (edge-connected frontier faces of any kind, within a block) and,
+    of them, those on observed surface: at least `share` of their area within `distance_m` of a
+    measured depth point (`points`; the faces sampled about once per 4 cm^2, at least 3 times). Such
+    a region is a speck of one view's frontier where another view measured the surface."""
+    from scipy.spatial import cKDTree
+
+    xyz, triangles, types = read_ply(map_path, with_types=True)
+    frontier = np.flatnonzero((types >= 1) & (types <= 3))
+    a, b, c = (xyz[triangles[frontier, k]] for k in range(3))
+    area = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    counts = np.clip((area / 4e-4).astype(int), 3, 300)
+    owner = np.repeat(np.arange(len(frontier)), counts)
+    rng = np.random.default_rng(0)
+    r1, r2 = np.sqrt(rng.random(len(owner))), rng.random(len(owner))
+    samples = ((1 - r1)[:, None] * a[owner] + (r1 * (1 - r2))[:, None] * b[owner] +
+               (r1 * r2)[:, None] * c[owner])
+    near = cKDTree(points).query(samples, distance_upper_bound=distance_m)[0] <= distance_m
+    near_area = np.bincount(owner, weights=near * (area / counts)[owner], minlength=len(frontier))
+    # Regions: union-find over the edges the frontier faces share.
+    parent = np.arange(len(frontier))
+
+    def find(i):
+        while parent[i] != i:
+            parent[i] = parent[parent[i]]
+            i = parent[i]
+        return i
+
+    first_face_of_edge = {}
+    for index, corners in enumerate(triangles[frontier]):
+        for p, q in ((corners[0], corners[1]), (corners[1], corners[2]), (corners[2], corners[0])):
+            key = (min(p, q), max(p, q))
+            other = first_face_of_edge.setdefault(key, index)
+            if other != index:
+                parent[find(index)] = find(other)
+    roots = np.array([find(i) for i in range(len(frontier))], dtype=np.int64)
+    region_area = np.bincount(roots, weights=area, minlength=len(frontier))
+    region_near = np.bincount(roots, weights=near_area, minlength=len(frontier))
+    regions = np.unique(roots)
+    on_surface = regions[region_near[regions] >= share * region_area[regions]]
+    return {"frontier_regions": int(len(regions)), "frontier_regions_on_observed_surface": int(len(on_surface)),
+            "frontier_faces_in_them": int(np.isin(roots, on_surface).sum()),
+            "frontier_m2_within_2cm_of_points": float(near_area.sum()),
+            "frontier_m2": float(area.sum())}
 
 
 def manifold_unions(scan_paths, tolerance):
@@ -138,6 +205,10 @@ def main():
     build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir,
               "--measure-simplification")
     summary = build_map(os.path.join(args.out, "map.ply"), stats_path)
+    # The map after the first 20 frames (what the growth is measured from), for its composition.
+    early_map = os.path.join(args.out, "map_after_20.ply")
+    subprocess.run([os.path.join(args.bin, "build_map"), args.tum, "--output", early_map, "--max-frames", "20"],
+                   check=True, stdout=subprocess.DEVNULL)
     print(summary, file=sys.stderr)
     frames = [json.loads(line) for line in open(stats_path)]
     scans_run = [json.loads(line) for line in open(scans_stats_path)]
@@ -179,11 +250,20 @@ def main():
         "peer_rows": peer,
     }
     # The surface seen, at 20 frames and at the end, for the map's growth between them.
-    early, final = observed_surface_voxels(args.tum, 20, (0.05, 0.02), args.max_frames)
+    early, final, points = observed_surface_voxels(args.tum, 20, (0.05, 0.02), args.max_frames)
     for voxel_m in (0.05, 0.02):
         result["observed_voxels_%dcm_after_20" % round(100 * voxel_m)] = early[voxel_m]
         result["observed_voxels_%dcm_final" % round(100 * voxel_m)] = final[voxel_m]
     result["ours_map_faces_growth"] = result["ours_map_faces_final"] / max(1, result["ours_map_faces_after_20"])
+    # Where the growth is: faces and area per face type, after 20 frames and at the end. Faces per
+    # square metre of observed surface staying put means the map grows with what it observes.
+    result["composition_after_20"] = map_composition(early_map)
+    result["composition_final"] = map_composition(os.path.join(args.out, "map.ply"))
+    result["frontier_on_observed_surface"] = frontier_on_observed_surface(os.path.join(args.out, "map.ply"), points)
+    for when in ("after_20", "final"):
+        composition = result["composition_" + when]
+        result["faces_per_obstacle_m2_" + when] = (sum(t["faces"] for t in composition.values()) /
+                                                   max(1e-12, composition["obstacle"]["area_m2"]))
     result["observed_surface_growth_5cm"] = (result["observed_voxels_5cm_final"] /
                                              max(1, result["observed_voxels_5cm_after_20"]))
     # What the union time follows: the vertices the corefinement cuts (intersection curves), not the
@@ -221,6 +301,22 @@ def main():
              "of 5 cm) %.2fx, of 2 cm %.2fx" % (
                  result["ours_map_faces_growth"], result["observed_surface_growth_5cm"],
                  result["observed_voxels_2cm_final"] / max(1, result["observed_voxels_2cm_after_20"]))]
+    table += ["", "| face type | faces after 20 frames | at the end | growth | area after 20 (m^2) | at the end |"
+              " growth |", "|---|---:|---:|---:|---:|---:|---:|"]
+    for name in FACE_TYPE_NAMES:
+        early_type, final_type = result["composition_after_20"][name], result["composition_final"][name]
+        table.append("| %s | %d | %d | %.2fx | %.2f | %.2f | %.2fx |" % (
+            name, early_type["faces"], final_type["faces"], final_type["faces"] / max(1, early_type["faces"]),
+            early_type["area_m2"], final_type["area_m2"],
+            final_type["area_m2"] / max(1e-12, early_type["area_m2"])))
+    table += ["", "map faces per m^2 of obstacle surface: %.0f after 20 frames, %.0f at the end" % (
+        result["faces_per_obstacle_m2_after_20"], result["faces_per_obstacle_m2_final"])]
+    specks = result["frontier_on_observed_surface"]
+    table += ["", "frontier at the end: %d regions, %d of them (%d faces) specks on observed surface (90%% of their "
+              "area within 2 cm of the frames' depth points); %.2f of %.2f m^2 of frontier within 2 cm of them" % (
+                  specks["frontier_regions"], specks["frontier_regions_on_observed_surface"],
+                  specks["frontier_faces_in_them"], specks["frontier_m2_within_2cm_of_points"],
+                  specks["frontier_m2"])]
     if "correlation_union_ms_intersection_vertices" in result:
         table += ["", "union time against the vertices the corefinement cuts: r = %.2f (against the scan's faces: "
                   "r = %.2f); per keyframe (median) %d such vertices, %d faces before re-simplification" % (

@@ -25,6 +25,7 @@ flat_block_tolerance: 0.005   # metres: flat blocks of up to 16x16 pixels first 
 
 # World map
 block_size: 4.0               # metres, edge of the cubic blocks
+block_grid_shift: 0.5         # block edges: the block walls lie at (k + this) * block_size
 simplify_tolerance: 0.01      # metres, re-simplification bound near obstacles
 frontier_simplify_tolerance: 0.05  # metres, ... of frontier and block-wall faces
 boundary_simplify_tolerance: 0.02  # metres, ... of type boundaries beside obstacles

@@ -88,9 +88,10 @@ struct Constraints {
   int wallMask(Vertex v) const { return (*facts)[v.idx()].wall_mask; }
   int typeBoundaryEdges(Vertex v) const { return (*facts)[v.idx()].type_boundary_edges; }
   bool touchesObstacle(Vertex v) const { return (*facts)[v.idx()].obstacle_contact; }
-  // The tolerance of a collapse of edge (a, b).
-  double toleranceOf(Vertex a, Vertex b) const {
-    return touchesObstacle(a) || touchesObstacle(b) ? tolerance.obstacle_m : tolerance.frontier_m;
+  // The tolerance of a collapse that moves `removed` onto a neighbour. The faces it changes are
+  // those around `removed` (moved, or gone with the edge): obstacles only if it touches one.
+  double toleranceOfRemoving(Vertex removed) const {
+    return touchesObstacle(removed) ? tolerance.obstacle_m : tolerance.frontier_m;
   }
 
   bool isFrozen(Vertex v) const {
@@ -114,7 +115,7 @@ struct Constraints {
     if ((wallMask(removed) & ~wallMask(kept)) != 0) return false;
     const int boundary_edges = typeBoundaryEdges(removed);
     if (boundary_edges == 0) return true;
-    const double limit = toleranceOf(removed, kept);
+    const double limit = toleranceOfRemoving(removed);
     if (CGAL::to_double(CGAL::squared_distance(mesh->point(removed), mesh->point(kept))) <=
         limit * limit) {
       return true;
@@ -170,7 +171,8 @@ struct QuadricCost {
     const float error = q0.error(x - toVector(profile.p0())) + q1.error(x - toVector(profile.p1()));
     const float weight = q0.weight + q1.weight;
     const double rms = weight > 0.0f ? std::sqrt(std::max(0.0f, error) / weight) : 0.0;
-    const double tolerance = constraints->toleranceOf(profile.v0(), profile.v1());
+    const double tolerance =
+        constraints->toleranceOfRemoving(*placement == profile.p0() ? profile.v1() : profile.v0());
     if (!(tolerance > 0.0)) return boost::none;
     return FT(rms / tolerance);
   }
@@ -369,7 +371,8 @@ struct KeepFacesSound {
       }
     }
     const double local_limit =
-        constraints->tolerance.collapse_deviation_factor * constraints->toleranceOf(v0, v1);
+        constraints->tolerance.collapse_deviation_factor *
+        constraints->toleranceOfRemoving(*placement == profile.p0() ? v1 : v0);
     if (local_limit > 0.0 && !collapseStaysNear(mesh, v0, v1, x, local_limit)) return boost::none;
     return placement;
   }

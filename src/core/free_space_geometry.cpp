@@ -36,7 +36,7 @@ struct FreeSpaceGeometry::BlockInside {
   CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, BlockTree> inside;
 };
 
-FreeSpaceGeometry::FreeSpaceGeometry(const WorldMap& map) : block_size_(map.config().block_size) {
+FreeSpaceGeometry::FreeSpaceGeometry(const WorldMap& map) : grid_(map.grid()) {
   std::vector<Triangle> frontier_triangles;
   for (const auto& entry : map.blocks()) {
     const SurfaceMesh& mesh = entry.second;
@@ -65,9 +65,7 @@ FreeSpaceGeometry::~FreeSpaceGeometry() = default;
 
 bool FreeSpaceGeometry::isFree(const Eigen::Vector3d& p) const {
   if (!p.allFinite()) return false;
-  const BlockKey key{static_cast<int32_t>(std::floor(p.x() / block_size_)),
-                     static_cast<int32_t>(std::floor(p.y() / block_size_)),
-                     static_cast<int32_t>(std::floor(p.z() / block_size_))};
+  const BlockKey key = grid_.keyOf(p.x(), p.y(), p.z());
   const auto block = blocks_.find(key);
   return block != blocks_.end() && block->second->inside(toPoint(p)) == CGAL::ON_BOUNDED_SIDE;
 }

@@ -2,6 +2,7 @@
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
 
+#include <algorithm>
 #include <sstream>
 #include <stdexcept>
 
@@ -11,6 +12,9 @@
 namespace polyhedral_exploration {
 namespace {
 constexpr const char* kBlockSizeComment = "block_size ";
+// Absent from maps saved before the grid could be shifted: their walls lie at multiples of the
+// block size (shift 0).
+constexpr const char* kBlockGridShiftComment = "block_grid_shift ";
 constexpr const char* kKeyframeComment = "keyframe ";
 }  // namespace
 
@@ -21,8 +25,12 @@ void saveMap(const std::string& path, const WorldMap& map) {
   std::ostringstream size;
   size.precision(17);
   size << kBlockSizeComment << map.config().block_size;
+  std::ostringstream shift;
+  shift.precision(17);
+  shift << kBlockGridShiftComment << map.config().block_grid_shift;
   extras.comments.push_back("polyhedral_exploration world map");
   extras.comments.push_back(size.str());
+  extras.comments.push_back(shift.str());
   for (const auto& pose : map.keyframes()) {  // the keyframe rule continues after a reload
     std::ostringstream keyframe;
     keyframe.precision(17);
@@ -61,11 +69,28 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
   PlyExtras extras;
   const Polyhedron all = readPolyhedronPly(path, nullptr, &extras);
   bool has_block_size = false;
+  config.block_grid_shift = 0.0;
   std::vector<Eigen::Isometry3d> keyframes;
+  // The number after `prefix` in `comment`.
+  auto numberIn = [&path](const std::string& comment, const char* prefix) {
+    const std::string text = comment.substr(std::string(prefix).size());
+    size_t used = 0;
+    double value = 0.0;
+    try {
+      value = std::stod(text, &used);
+    } catch (const std::exception&) {
+      used = 0;
+    }
+    if (used == 0 || text.find_first_not_of(' ', used) != std::string::npos)
+      throw std::runtime_error(path + ": bad comment '" + comment + "'");
+    return value;
+  };
   for (const auto& comment : extras.comments) {
     if (comment.rfind(kBlockSizeComment, 0) == 0) {
-      config.block_size = std::stod(comment.substr(std::string(kBlockSizeComment).size()));
+      config.block_size = numberIn(comment, kBlockSizeComment);
       has_block_size = true;
+    } else if (comment.rfind(kBlockGridShiftComment, 0) == 0) {
+      config.block_grid_shift = numberIn(comment, kBlockGridShiftComment);
     } else if (comment.rfind(kKeyframeComment, 0) == 0) {
       try {
         keyframes.push_back(parsePose(comment.substr(std::string(kKeyframeComment).size())));
@@ -126,6 +151,29 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
       throw std::runtime_error(path + ": block (" + std::to_string(entry.first.x) + ", " +
                                std::to_string(entry.first.y) + ", " +
                                std::to_string(entry.first.z) + ") is not valid: " + defect);
+    }
+  }
+  try {
+    config.validate();  // the grid read from the file
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(path + ": " + error.what());
+  }
+  // Every block inside its cube of that grid (else unions would cut scans to the wrong cubes).
+  const BlockGrid grid{config.block_size, config.block_grid_shift};
+  const double slack = 1e-9 * std::max(1.0, config.block_size);
+  for (const auto& entry : lists) {
+    const Kernel::Iso_cuboid_3 cube = grid.cubeOf(entry.first);
+    for (const Eigen::Vector3d& v : entry.second.vertices) {
+      for (int axis = 0; axis < 3; ++axis) {
+        if (v[axis] < cube.min()[axis] - slack || v[axis] > cube.max()[axis] + slack) {
+          throw std::runtime_error(path + ": block (" + std::to_string(entry.first.x) + ", " +
+                                   std::to_string(entry.first.y) + ", " +
+                                   std::to_string(entry.first.z) +
+                                   ") lies outside its cube of the file's block grid (block_size " +
+                                   std::to_string(config.block_size) + ", block_grid_shift " +
+                                   std::to_string(config.block_grid_shift) + ")");
+        }
+      }
     }
   }
   WorldMap map(config);

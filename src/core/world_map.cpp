@@ -103,21 +103,9 @@ struct TypeVisitor : PMP::Corefinement::Default_visitor<Mesh> {
   }
 };
 
-// The block holding the point (x, y, z), metres.
-BlockKey blockKeyOf(double x, double y, double z, double size) {
-  return BlockKey{static_cast<int32_t>(std::floor(x / size)),
-                  static_cast<int32_t>(std::floor(y / size)),
-                  static_cast<int32_t>(std::floor(z / size))};
-}
-
-Kernel::Iso_cuboid_3 cubeOf(const BlockKey& key, double size) {
-  return Kernel::Iso_cuboid_3(key.x * size, key.y * size, key.z * size, (key.x + 1) * size,
-                              (key.y + 1) * size, (key.z + 1) * size);
-}
-
 // The block's cube as a closed mesh, outward-oriented, every face a block wall.
-SurfaceMesh cubeMesh(const BlockKey& key, double size) {
-  const auto box = cubeOf(key, size);
+SurfaceMesh cubeMesh(const BlockKey& key, const BlockGrid& grid) {
+  const auto box = grid.cubeOf(key);
   SurfaceMesh mesh;
   Vertex v[8];
   for (int i = 0; i < 8; ++i) {
@@ -258,11 +246,11 @@ SurfaceMesh canonicalMesh(const Polyhedron& polyhedron) {
 
 // Snaps the vertices of block walls exactly onto the wall planes (rounded intersection points may
 // miss them by an ulp, and walls must match across operations exactly).
-void snapWalls(const BlockKey& key, double size, SurfaceMesh* mesh) {
-  const auto box = cubeOf(key, size);
+void snapWalls(const BlockKey& key, const BlockGrid& grid, SurfaceMesh* mesh) {
+  const auto box = grid.cubeOf(key);
   const double low[3] = {box.xmin(), box.ymin(), box.zmin()},
                high[3] = {box.xmax(), box.ymax(), box.zmax()};
-  const double tolerance = 1e-9 * std::max(1.0, size);
+  const double tolerance = 1e-9 * std::max(1.0, grid.size_m);
   const auto types = typesOf(*mesh);
   for (Face f : mesh->faces()) {
     if (types[f] != static_cast<uint8_t>(FaceType::kBlockBoundary)) continue;
@@ -689,10 +677,10 @@ void countCut(const SurfaceMesh& result, const std::vector<Kernel::Point_3>& set
 // operation is redone with exact constructions, rounded, repaired where rounding broke it, checked
 // and then simplified. Throws Rejected with the reason when neither works.
 SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, BooleanOperation op,
-                             const BlockKey& key, double block_size,
+                             const BlockKey& key, const BlockGrid& grid,
                              const SimplifyTolerance& tolerance, StageTimes* times) {
   const char* operation = op == BooleanOperation::kUnion ? "union" : "block clip";
-  const auto cube = cubeOf(key, block_size);
+  const auto cube = grid.cubeOf(key);
   StageClock clock;
   std::string reason;
   // The operands were simplified before: only the result's new parts are (see simplifyBlockMesh).
@@ -711,7 +699,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     }
     times->boolean_ms += clock.lapMs();
     if (ok) {
-      snapWalls(key, block_size, &out);
+      snapWalls(key, grid, &out);
       reason = findDefect(out, Checks::kTopology).reason;
       times->validate_ms += clock.lapMs();
       if (reason.empty()) {
@@ -744,7 +732,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     // corefinement results.)
     out.collect_garbage();
     SurfaceMesh rounded = convertMesh<ExactMesh, SurfaceMesh>(out);
-    snapWalls(key, block_size, &rounded);
+    snapWalls(key, grid, &rounded);
     Defect defect = findDefect(rounded);
     if (!defect.reason.empty()) {
       std::vector<ExactKernel::Point_3> exact;
@@ -756,7 +744,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     if (defect.degenerate_faces) {
       PMP::remove_degenerate_faces(rounded);
       rounded.collect_garbage();
-      snapWalls(key, block_size, &rounded);
+      snapWalls(key, grid, &rounded);
       defect = findDefect(rounded);
     }
     if (defect.inside_out) defect = findDefectReorienting(&rounded);
@@ -782,9 +770,10 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
 // checked like the result of every operation. Cut by clipToBox; where that leaves a case to the
 // corefinement, or its piece is not a valid block, by booleanWithTypes. Throws Rejected as that.
 SurfaceMesh clipToBlock(const SurfaceMesh& scan, const Polyhedron& scan_faces, const BlockKey& key,
-                        double block_size, const SimplifyTolerance& tolerance, StageTimes* times) {
-  const auto cube = cubeOf(key, block_size);
-  const SurfaceMesh cube_mesh = cubeMesh(key, block_size);
+                        const BlockGrid& grid, const SimplifyTolerance& tolerance,
+                        StageTimes* times) {
+  const auto cube = grid.cubeOf(key);
+  const SurfaceMesh cube_mesh = cubeMesh(key, grid);
   StageClock clock;
   Polyhedron cut;
   const Eigen::AlignedBox3d box(Eigen::Vector3d(cube.xmin(), cube.ymin(), cube.zmin()),
@@ -813,14 +802,14 @@ SurfaceMesh clipToBlock(const SurfaceMesh& scan, const Polyhedron& scan_faces, c
     times->validate_ms += clock.lapMs();
   }
   ++times->clip_fallbacks;
-  return booleanWithTypes(scan, cube_mesh, BooleanOperation::kIntersection, key, block_size,
-                          tolerance, times);
+  return booleanWithTypes(scan, cube_mesh, BooleanOperation::kIntersection, key, grid, tolerance,
+                          times);
 }
 
 // `block` (valid) with its clusters of vertices under kWeldEdgeM apart welded (vertex_welding.h)
 // where the welded block stays valid (checked where it changed): all at once, else one cluster
 // after another, each kept if the block stays valid with it.
-SurfaceMesh weldedBlock(SurfaceMesh block, const BlockKey& key, double block_size,
+SurfaceMesh weldedBlock(SurfaceMesh block, const BlockKey& key, const BlockGrid& grid,
                         IntegrationReport* report) {
   const bool short_edge = std::any_of(block.edges().begin(), block.edges().end(), [&](Edge e) {
     return CGAL::squared_distance(block.point(block.vertex(e, 0)),
@@ -828,7 +817,7 @@ SurfaceMesh weldedBlock(SurfaceMesh block, const BlockKey& key, double block_siz
   });
   if (!short_edge) return block;
   const Polyhedron faces = toPolyhedron(block);
-  const auto cube = cubeOf(key, block_size);
+  const auto cube = grid.cubeOf(key);
   const Eigen::AlignedBox3d walls(Eigen::Vector3d(cube.xmin(), cube.ymin(), cube.zmin()),
                                   Eigen::Vector3d(cube.xmax(), cube.ymax(), cube.zmax()));
   int unweldable = 0;
@@ -903,6 +892,8 @@ void WorldMapConfig::validate() const {
   if (!(block_size > 0.0) || !std::isfinite(block_size)) {
     throw std::invalid_argument("block_size must be a positive number of metres");
   }
+  if (!(block_grid_shift >= 0.0 && block_grid_shift < 1.0))
+    throw std::invalid_argument("block_grid_shift must be in [0, 1) block edges");
   if (!(simplify_tolerance >= 0.0))
     throw std::invalid_argument("simplify_tolerance must be >= 0 metres");
   if (!(frontier_simplify_tolerance >= 0.0)) {
@@ -931,8 +922,11 @@ WorldMap::WorldMap(const WorldMapConfig& config) : config_(config) { config_.val
 
 void WorldMap::setConfig(const WorldMapConfig& config) {
   config.validate();
-  if (config.block_size != config_.block_size && !blocks_.empty()) {
-    throw std::invalid_argument("block_size cannot change while the map has blocks");
+  if ((config.block_size != config_.block_size ||
+       config.block_grid_shift != config_.block_grid_shift) &&
+      !blocks_.empty()) {
+    throw std::invalid_argument(
+        "block_size and block_grid_shift cannot change while the map has blocks");
   }
   config_ = config;
 }
@@ -952,12 +946,13 @@ struct SurfaceSample {
 
 // Points on the scan's surface, at most `spacing` apart on large faces, binned by block.
 std::map<BlockKey, std::vector<SurfaceSample>> surfaceSamples(const SurfaceMesh& scan,
-                                                              double block_size, double spacing) {
+                                                              const BlockGrid& grid,
+                                                              double spacing) {
   std::map<BlockKey, std::vector<SurfaceSample>> bins;
   double area = 0.0;
   bool observed = false;
   auto add = [&](const Kernel::Point_3& p) {
-    bins[blockKeyOf(p.x(), p.y(), p.z(), block_size)].push_back(SurfaceSample{p, area, observed});
+    bins[grid.keyOf(p.x(), p.y(), p.z())].push_back(SurfaceSample{p, area, observed});
   };
   for (Face f : scan.faces()) {
     observed = faceTypeOf(scan, f) == FaceType::kObstacle;
@@ -1030,8 +1025,8 @@ Polyhedron WorldMap::settleIntoMap(const Polyhedron& scan_world,
   const double reach = config_.change_tolerance, depth = config_.settle_depth;
   if (blocks_.empty() || !(depth > 0.0) || !(reach > 0.0)) return scan_world;
   const std::vector<uint8_t> observed = verticesOnType(scan_world, FaceType::kObstacle);
-  const double size = config_.block_size;
-  auto keyOf = [size](const Eigen::Vector3d& p) { return blockKeyOf(p.x(), p.y(), p.z(), size); };
+  const BlockGrid grid = this->grid();
+  auto keyOf = [&grid](const Eigen::Vector3d& p) { return grid.keyOf(p.x(), p.y(), p.z()); };
   using Hit = ScanTree::Intersection_and_primitive_id<Kernel::Segment_3>::Type;
   std::vector<Hit> hits;
   Polyhedron settled = scan_world;
@@ -1090,7 +1085,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     return report;
   }
   std::vector<std::pair<BlockKey, SurfaceMesh>> changed;
-  const double size = config_.block_size;
+  const BlockGrid grid = this->grid();
   const SimplifyTolerance tolerance{config_.simplify_tolerance, config_.frontier_simplify_tolerance,
                                     config_.boundary_simplify_tolerance, config_.min_region_area,
                                     config_.collapse_deviation_factor};
@@ -1134,16 +1129,15 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     const CGAL::Side_of_triangle_mesh<SurfaceMesh, Kernel, CGAL::Default, ScanTree> inside_scan(
         scan_tree);
     const auto samples = surfaceSamples(
-        scan, size, std::min(size / 4.0, std::max(0.05, 2.0 * config_.change_tolerance)));
+        scan, grid, std::min(grid.size_m / 4.0, std::max(0.05, 2.0 * config_.change_tolerance)));
     report.validate_ms += clock.lapMs();
 
     const CGAL::Bbox_3 box = PMP::bbox(scan);
-    auto first = [&](double c) { return static_cast<int32_t>(std::floor(c / size)); };
-    for (int32_t x = first(box.xmin()); x <= first(box.xmax()); ++x) {
-      for (int32_t y = first(box.ymin()); y <= first(box.ymax()); ++y) {
-        for (int32_t z = first(box.zmin()); z <= first(box.zmax()); ++z) {
+    for (int32_t x = grid.index(box.xmin()); x <= grid.index(box.xmax()); ++x) {
+      for (int32_t y = grid.index(box.ymin()); y <= grid.index(box.ymax()); ++y) {
+        for (int32_t z = grid.index(box.zmin()); z <= grid.index(box.zmax()); ++z) {
           const BlockKey key{x, y, z};
-          const auto cube = cubeOf(key, size);
+          const auto cube = grid.cubeOf(key);
           const auto existing = blocks_.find(key);
           const auto in_block = samples.find(key);
           const bool crossed = in_block != samples.end() || scan_tree.do_intersect(cube.bbox());
@@ -1186,14 +1180,14 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               StageTimes clip, merge;
               merge.measure = config_.measure_simplification;
               if (!crossed) {
-                piece = cubeMesh(key, size);
+                piece = cubeMesh(key, grid);
               } else {
                 if (attempt == 0) {
-                  piece = clipToBlock(scan, scan_faces, key, size, tolerance, &clip);
+                  piece = clipToBlock(scan, scan_faces, key, grid, tolerance, &clip);
                 } else {
                   const SurfaceMesh perturbed = scanMesh(attempt, &clip);
                   piece =
-                      clipToBlock(perturbed, toPolyhedron(perturbed), key, size, tolerance, &clip);
+                      clipToBlock(perturbed, toPolyhedron(perturbed), key, grid, tolerance, &clip);
                 }
               }
               report.clip_ms += clip.boolean_ms + clip.simplify_ms;
@@ -1203,7 +1197,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
                 merged = std::move(piece);
               } else {
                 merged = booleanWithTypes(existing->second, piece, BooleanOperation::kUnion, key,
-                                          size, tolerance, &merge);
+                                          grid, tolerance, &merge);
               }
               report.simplifications_dropped +=
                   clip.simplifications_dropped + merge.simplifications_dropped;
@@ -1227,7 +1221,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           }
           clock.lapMs();
           if (merged.is_empty()) continue;
-          merged = weldedBlock(std::move(merged), key, size, &report);
+          merged = weldedBlock(std::move(merged), key, grid, &report);
           report.validate_ms += clock.lapMs();
           changed.emplace_back(key, std::move(merged));
         }
@@ -1259,7 +1253,7 @@ int WorldMap::weldBlocks() {
   IntegrationReport report;  // only its weld counts
   for (auto& entry : blocks_) {
     const int before = report.welded_clusters;
-    const SurfaceMesh welded = weldedBlock(entry.second, entry.first, config_.block_size, &report);
+    const SurfaceMesh welded = weldedBlock(entry.second, entry.first, grid(), &report);
     if (report.welded_clusters != before) storeBlock(entry.first, welded);
   }
   return report.welded_clusters;

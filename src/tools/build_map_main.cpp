@@ -11,9 +11,9 @@
 #include <vector>
 
 #include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
-#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"

@@ -16,7 +16,10 @@ struct MapSwitch {
 };
 
 const MapSwitch kMapSwitches[] = {
-    {"block-size", &WorldMapConfig::block_size, "edge of the map blocks, metres"},
+    {"block-size", &WorldMapConfig::block_size,
+     "edge of the map blocks, metres (a loaded map keeps its own grid)"},
+    {"block-grid-shift", &WorldMapConfig::block_grid_shift,
+     "block walls at (k + this) * block size on every axis; 0 = at multiples of it"},
     {"simplify-tolerance", &WorldMapConfig::simplify_tolerance,
      "re-simplification bound near obstacles, metres; 0 = off"},
     {"frontier-simplify-tolerance", &WorldMapConfig::frontier_simplify_tolerance,

@@ -216,5 +216,55 @@ TEST(SimplifyBlockMesh, FacesRetypedBySmallRegionAbsorptionCountAsChanged) {
   for (auto f : mesh.faces()) EXPECT_EQ(faceTypeOf(mesh, f), FaceType::kObstacle);
 }
 
+TEST(SimplifyBlockMesh, FrontierInsideAnObstacleSimplifiesWithinTheFrontierTolerance) {
+  // A frontier patch (4 x 4 cells) inside the box's observed top side (z = 2.5), its 9 inner
+  // vertices pushed into the box by 0, 1.5 or 3 cm: more than the obstacle tolerance (1 cm), less
+  // than the frontier one (5 cm). The last of them can only collapse onto the patch's border, which
+  // touches the obstacle; a collapse changes only the faces around the vertex it removes, so that
+  // collapse is held to the frontier tolerance and goes (held to the obstacle one, as it was, it
+  // stayed). The obstacle faces stay exactly on the top.
+  SurfaceMesh mesh = griddedBox();
+  FaceTypeMap types = faceTypeMap(mesh);
+  const double step = 1.0 / kBoxCells;
+  auto inPatch = [&](const Kernel::Point_3& p) {  // cells 1..4 of the top, both ways
+    return p.z() == 2.5 && p.x() >= 1.5 + step - 1e-12 && p.x() <= 1.5 + 5 * step + 1e-12 &&
+           p.y() >= 1.5 + step - 1e-12 && p.y() <= 1.5 + 5 * step + 1e-12;
+  };
+  for (auto f : mesh.faces()) {
+    bool patch = true;
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh))
+      patch = patch && inPatch(mesh.point(v));
+    if (patch) types[f] = static_cast<uint8_t>(FaceType::kFrontierFar);
+  }
+  int pushed = 0;
+  for (auto v : mesh.vertices()) {
+    const Kernel::Point_3 p = mesh.point(v);
+    const bool inner = inPatch(p) && p.x() > 1.5 + 1.5 * step && p.x() < 1.5 + 4.5 * step &&
+                       p.y() > 1.5 + 1.5 * step && p.y() < 1.5 + 4.5 * step;
+    if (!inner) continue;
+    mesh.point(v) = Kernel::Point_3(p.x(), p.y(), 2.5 - 0.015 * (pushed % 3));
+    ++pushed;
+  }
+  ASSERT_EQ(pushed, 9);
+  EXPECT_GT(simplifyBlockMesh(kBlock, kTolerance, {}, &mesh), 0);
+  int below_the_top = 0, frontier_faces = 0;
+  for (auto v : mesh.vertices()) {
+    const Kernel::Point_3& p = mesh.point(v);
+    if (p.z() < 2.5 && p.z() > 2.4) ++below_the_top;
+  }
+  for (auto f : mesh.faces()) {
+    if (faceTypeOf(mesh, f) != FaceType::kObstacle) {
+      ++frontier_faces;
+      continue;
+    }
+    for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
+      const Kernel::Point_3& p = mesh.point(v);
+      if (p.z() > 2.4) EXPECT_EQ(p.z(), 2.5) << "an obstacle face on the top moved";
+    }
+  }
+  EXPECT_EQ(below_the_top, 0);
+  EXPECT_GT(frontier_faces, 0);
+}
+
 }  // namespace
 }  // namespace polyhedral_exploration

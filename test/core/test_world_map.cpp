@@ -183,9 +183,11 @@ Eigen::Isometry3d sensorAt(const Eigen::Vector3d& position) {
 }
 
 // Views unioned wherever they say something new, with the change test and settling at their
-// defaults: the configuration of the real map without its keyframe rule and far-frontier erosion.
+// defaults: the configuration of the real map without its keyframe rule and far-frontier erosion;
+// block walls at multiples of 4 m, so that the views below lie inside block (0, 0, 0).
 WorldMapConfig changeTestConfig() {
   WorldMapConfig config;
+  config.block_grid_shift = 0.0;
   config.keyframe_distance = 0.0;
   config.keyframe_angle = 0.0;
   config.far_frontier_erosion = 0.0;
@@ -251,6 +253,56 @@ TEST(WorldMap, SurfaceSeenAgainWithinTheToleranceStaysAsMapped) {
       EXPECT_GT(movedOnTheLeft(map), 0) << "unsettled, the noise is unioned into the wall";
     }
   }
+}
+
+// Faces of `type` whose centroid lies within `distance` metres of the plane z = 0.
+int facesNearZeroHeight(const WorldMap& map, FaceType type, double distance) {
+  int count = 0;
+  for (const auto& entry : map.blocks()) {
+    const Polyhedron block = toPolyhedron(entry.second);
+    for (int f = 0; f < block.faceCount(); ++f) {
+      const auto& face = block.faces[f];
+      const double z = (block.vertices[face[0]].z() + block.vertices[face[1]].z() +
+                        block.vertices[face[2]].z()) /
+                       3.0;
+      count += block.face_types[f] == type && std::abs(z) < distance ? 1 : 0;
+    }
+  }
+  return count;
+}
+
+TEST(WorldMap, AFloorAtZeroHeightStaysOffTheBlockWallsByDefault) {
+  // A view of a floor at z = 0 with +-2 cm of noise (world frames put z = 0 on the floor). With
+  // the walls at multiples of the block size, the noise crosses the wall z = 0 all over the floor
+  // and cuts it into pieces on both sides; the default grid, shifted by half a block, keeps it
+  // inside one layer of blocks. The solid is the same either way, up to the re-simplification
+  // (which keeps walls planar: the floor's area differs by 2%).
+  const Eigen::Vector3d sensor(0.7, 0.4, -1.0);  // looking up at the "floor" (along +z)
+  const Polyhedron view = viewPolyhedron(
+      sensor, 15, [](int i, int j) { return 1.0 + 0.01 * ((i * 7 + j * 3) % 5 - 2); },
+      [](int, int) { return FaceType::kObstacle; });
+  double volume[2] = {0.0, 0.0}, obstacle_area[2] = {0.0, 0.0};
+  for (const double shift : {0.0, 0.5}) {
+    WorldMapConfig config = changeTestConfig();
+    config.block_grid_shift = shift;
+    WorldMap map(config);
+    const IntegrationReport report = map.integrate(view, sensorAt(sensor));
+    ASSERT_TRUE(report.ok) << report.status;
+    expectValidBlocks(map);
+    const MapStats stats = map.stats();
+    volume[shift > 0.0] = stats.volume_m3;
+    obstacle_area[shift > 0.0] = stats.obstacle_area_m2;
+    const int walls_at_the_floor = facesNearZeroHeight(map, FaceType::kBlockBoundary, 0.05);
+    if (shift > 0.0) {
+      EXPECT_EQ(walls_at_the_floor, 0);
+      EXPECT_EQ(map.blocks().size(), 1u);
+    } else {
+      EXPECT_GT(walls_at_the_floor, 0);
+      EXPECT_GT(map.blocks().size(), 1u);
+    }
+  }
+  EXPECT_NEAR(volume[1], volume[0], 0.01 * volume[0]);
+  EXPECT_NEAR(obstacle_area[1], obstacle_area[0], 0.03 * obstacle_area[0]);
 }
 
 TEST(WorldMap, NewsSmallerThanTheMinimumChangeAreaLeavesTheBlockAsItWas) {
@@ -514,7 +566,7 @@ TEST(WorldMap, LoadRejectsBrokenFiles) {
   // rest (no union of it would succeed): refused with the block and the reason.
   Polyhedron block = boxPolyhedron({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, allOf(FaceType::kObstacle));
   const Polyhedron piece =
-      boxPolyhedron({2.0, 0.0, 0.0}, {2.5, 0.5, 0.5}, allOf(FaceType::kFrontierFar));
+      boxPolyhedron({1.2, 0.0, 0.0}, {1.7, 0.5, 0.5}, allOf(FaceType::kFrontierFar));
   const int offset = block.vertexCount();
   block.vertices.insert(block.vertices.end(), piece.vertices.begin(), piece.vertices.end());
   for (int f = 0; f < piece.faceCount(); ++f) {
@@ -523,14 +575,14 @@ TEST(WorldMap, LoadRejectsBrokenFiles) {
     block.face_types.push_back(piece.face_types[f]);
   }
   WorldMap inside_out;
-  inside_out.restore({{BlockKey{0, 0, 0}, toSurfaceMesh(block)}}, {});
+  inside_out.restore({{inside_out.grid().keyOf(0.5, 0.5, 0.5), toSurfaceMesh(block)}}, {});
   saveMap(path, inside_out);
   try {
     loadMap(path);
     FAIL() << "a block with an inside-out piece was loaded";
   } catch (const std::runtime_error& error) {
     const std::string what = error.what();
-    EXPECT_NE(what.find("block (0, 0, 0)"), std::string::npos) << what;
+    EXPECT_NE(what.find("block (-1, -1, -1)"), std::string::npos) << what;
     EXPECT_NE(what.find("does not bound a volume"), std::string::npos) << what;
   }
   std::remove(path.c_str());
@@ -543,16 +595,92 @@ TEST(WorldMap, LoadWeldsClustersOfVerticesAnUlpApart) {
   Polyhedron block = boxPolyhedron({0.5, 0.5, 0.5}, {1.5, 1.5, 1.5}, allOf(FaceType::kObstacle));
   testing::insertVertexOnEdge(0, 4, 1e-15, &block);
   WorldMap saved;
-  saved.restore({{BlockKey{0, 0, 0}, toSurfaceMesh(block)}}, {});
-  ASSERT_LT(shortestEdge(toPolyhedron(saved.blocks().at(BlockKey{0, 0, 0}))), kWeldEdgeM);
+  const BlockKey key = saved.grid().keyOf(1.0, 1.0, 1.0);
+  saved.restore({{key, toSurfaceMesh(block)}}, {});
+  ASSERT_LT(shortestEdge(toPolyhedron(saved.blocks().at(key))), kWeldEdgeM);
   saveMap(path, saved);
   const WorldMap loaded = loadMap(path);
   std::remove(path.c_str());
-  const Polyhedron welded = toPolyhedron(loaded.blocks().at(BlockKey{0, 0, 0}));
+  const Polyhedron welded = toPolyhedron(loaded.blocks().at(key));
   EXPECT_EQ(welded.faceCount(), 12);
   EXPECT_DOUBLE_EQ(shortestEdge(welded), 1.0);
   EXPECT_NEAR(loaded.stats().volume_m3, 1.0, 1e-12);
   expectValidBlocks(loaded);
+}
+
+// Writes `text` to `path`.
+void writeText(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+std::string readText(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+}
+
+// A map of the unit cube [0, 1]^3 on 2 m blocks shifted by `shift` block edges.
+WorldMap unitCubeMap(double shift) {
+  WorldMapConfig config = testing::unionEverythingConfig(2.0);
+  config.block_grid_shift = shift;
+  WorldMap map(config);
+  EXPECT_TRUE(
+      map.integrate(boxPolyhedron({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, allOf(FaceType::kObstacle)),
+                    Eigen::Isometry3d::Identity())
+          .ok);
+  return map;
+}
+
+TEST(WorldMap, ASavedMapKeepsItsBlockGrid) {
+  const std::string path = tempPath("grid.ply"), edited = tempPath("grid_edited.ply");
+  const WorldMap map = unitCubeMap(0.25);
+  ASSERT_EQ(map.blocks().size(), 2u * 2u * 2u);  // walls at x, y, z = 0.5
+  saveMap(path, map);
+  const WorldMap loaded = loadMap(path);  // default config: the grid comes from the file
+  EXPECT_EQ(loaded.config().block_size, 2.0);
+  EXPECT_EQ(loaded.config().block_grid_shift, 0.25);
+  EXPECT_THROW(
+      {
+        WorldMapConfig other = loaded.config();
+        other.block_grid_shift = 0.5;
+        WorldMap copy = loaded;
+        copy.setConfig(other);
+      },
+      std::invalid_argument);
+
+  // Maps saved before the grid could shift have no such comment: their walls are at multiples of
+  // the block size.
+  saveMap(path, unitCubeMap(0.0));
+  std::string without = readText(path);
+  const std::string unshifted = "comment block_grid_shift 0\n";
+  ASSERT_NE(without.find(unshifted), std::string::npos);
+  without.erase(without.find(unshifted), unshifted.size());
+  writeText(edited, without);
+  const WorldMap old = loadMap(edited);
+  EXPECT_EQ(old.config().block_grid_shift, 0.0);
+  EXPECT_EQ(old.blocks().size(), 1u);
+
+  saveMap(path, map);
+  const std::string text = readText(path);
+  const std::string comment = "comment block_grid_shift 0.25\n";
+  const size_t at = text.find(comment);
+  ASSERT_NE(at, std::string::npos);
+  // A bad value is refused with the file and the reason; so is a grid the blocks do not fit.
+  for (const char* bad : {"comment block_grid_shift x\n", "comment block_grid_shift 1.5\n",
+                          "comment block_grid_shift 0.75\n"}) {
+    std::string broken = text;
+    broken.replace(at, comment.size(), bad);
+    writeText(edited, broken);
+    try {
+      loadMap(edited);
+      ADD_FAILURE() << "loaded with " << bad;
+    } catch (const std::runtime_error& error) {
+      const std::string what = error.what();
+      EXPECT_NE(what.find(edited), std::string::npos) << what;
+      EXPECT_NE(what.find("block_grid_shift"), std::string::npos) << what;
+    }
+  }
+  for (const auto& p : {path, edited}) std::remove(p.c_str());
 }
 
 TEST(WorldMap, ConfigValidationNamesTheField) {
@@ -563,6 +691,8 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
   };
   const Bad bad[] = {
       {"block_size", &WorldMapConfig::block_size, -1.0},
+      {"block_grid_shift", &WorldMapConfig::block_grid_shift, 1.0},
+      {"block_grid_shift", &WorldMapConfig::block_grid_shift, -0.5},
       {"boundary_simplify_tolerance", &WorldMapConfig::boundary_simplify_tolerance, -0.01},
       {"collapse_deviation_factor", &WorldMapConfig::collapse_deviation_factor, -1.0},
       {"min_region_area", &WorldMapConfig::min_region_area,
@@ -702,6 +832,22 @@ TEST(WorldMapTum, SameViewsUnionedAgainAndAgainConverge) {
     ++new_views;
   }
   EXPECT_GE(new_views, 2);
+}
+
+// A bad block grid stops build_map before any frame, with one line naming the switch.
+TEST(WorldMapTum, BuildMapRefusesABadBlockGrid) {
+  const std::string path = tempPath("bad_grid.ply");
+  const std::pair<const char*, int> cases[] = {{"--block-grid-shift 1.5", 1},
+                                               {"--block-grid-shift x", 2}};
+  for (const auto& c : cases) {
+    const testing::CliRun run = testing::runCli(
+        PE_BUILD_MAP, std::string(PE_TUM_DIR) + " --max-frames 1 --output " + path + " " + c.first);
+    EXPECT_EQ(run.status, c.second) << c.first << ": " << run.output;
+    EXPECT_NE(run.output.find("block"), std::string::npos) << run.output;
+    EXPECT_NE(run.output.find("shift"), std::string::npos) << run.output;
+    std::ifstream written(path);
+    EXPECT_FALSE(written.good()) << c.first << " wrote a map";
+  }
 }
 
 // build_map on the first 60 shipped frames gives the same map under four malloc settings. The

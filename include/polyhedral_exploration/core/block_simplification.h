@@ -34,9 +34,11 @@ namespace polyhedral_exploration {
 // (the intersection curves), vertices of faces absorbSmallRegions retyped, and their neighbours two
 // edges around; the rest stays as it was.
 //
-// Tolerances (metres) by what a vertex touches: near an obstacle face the observed surface must
-// stay within `obstacle_m`; vertices of frontier and block-wall faces only (the boundary of the
-// unknown, mostly metres away where missing data was re-projected) within `frontier_m`.
+// Tolerances (metres) by what the vertex a collapse removes touches (only the faces around it
+// change): a vertex of an obstacle face moves the observed surface, which must stay within
+// `obstacle_m`; a vertex of frontier and block-wall faces only (the boundary of the unknown, mostly
+// metres away where missing data was re-projected) moves within `frontier_m`, even onto a
+// neighbour on an obstacle's border.
 struct SimplifyTolerance {
   double obstacle_m = 0.01;
   double frontier_m = 0.05;

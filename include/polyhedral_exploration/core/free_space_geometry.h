@@ -48,7 +48,7 @@ class FreeSpaceGeometry {
   using Tree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, Primitive>>;
   struct BlockInside;
 
-  double block_size_;
+  BlockGrid grid_;
   std::vector<Triangle> obstacle_triangles_;  // obstacle faces
   std::vector<Triangle> surface_triangles_;   // obstacle and frontier faces
   Tree obstacle_tree_, surface_tree_;

@@ -13,7 +13,7 @@ namespace polyhedral_exploration {
 void saveMap(const std::string& path, const WorldMap& map);
 
 // Throws std::runtime_error with the path and reason for an unreadable file or one whose blocks
-// are not closed polyhedra; the block size comes from the file.
+// are not closed polyhedra; the block grid (size and shift) comes from the file.
 WorldMap loadMap(const std::string& path, WorldMapConfig config = WorldMapConfig());
 
 }  // namespace polyhedral_exploration

@@ -2,11 +2,11 @@
 // boundary faces are obstacles (observed surface) or frontiers (known free space meeting the
 // unknown).
 //
-// The map is split into cubic blocks; each block holds a closed polyhedron, its share of the free
-// space (free space within the block's cube), as a CGAL Surface_mesh with a type per face. Faces on
-// a block's walls, where the free space continues into the neighbouring block, are typed
-// kBlockBoundary. A scan touches only the blocks it reaches, so the cost of integrating it depends
-// on what it touches, not on the size of the map.
+// The map is split into cubic blocks (block_grid.h); each block holds a closed polyhedron, its
+// share of the free space (free space within the block's cube), as a CGAL Surface_mesh with a type
+// per face. Faces on a block's walls, where the free space continues into the neighbouring block,
+// are typed kBlockBoundary. A scan touches only the blocks it reaches, so the cost of integrating
+// it depends on what it touches, not on the size of the map.
 //
 // integrate(scan) first settles the scan's vertices that agree with the map into it
 // (WorldMapConfig::settle_depth) and simplifies the scan as the blocks are, then, for every block
@@ -37,13 +37,22 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "polyhedral_exploration/core/block_grid.h"
 #include "polyhedral_exploration/core/polyhedron.h"
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
 
 namespace polyhedral_exploration {
 
 struct WorldMapConfig {
-  double block_size = 4.0;  // metres, edge of the cubic blocks (aligned to the origin)
+  double block_size = 4.0;  // metres, edge of the cubic blocks
+  // Block edges: the walls of the block grid lie at (k + block_grid_shift) * block_size on every
+  // axis (block_grid.h). World frames put z = 0 on the floor, and a wall along a surface the
+  // sensor sees splits it into slivers on both sides wherever its noise crosses the wall: on the
+  // shipped frames, with walls at multiples of 4 m (shift 0), the floor at z ~ 0 held 1,269 of the
+  // map's 4,752 faces, 374 of them walls, and 55 of its 97 frontier regions were specks on
+  // observed surface (bench/map_bench.py); shifted by half a block, 4,438 faces, 278 of them walls,
+  // and 17 specks of 55 frontier regions.
+  double block_grid_shift = 0.5;
   // Metres; distance the re-simplification may move obstacles, as the RMS distance of a merged
   // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). An RMS bound
   // lets a small face beside large ones move farther; see collapse_deviation_factor.
@@ -127,14 +136,6 @@ struct WorldMapConfig {
   void validate() const;
 };
 
-struct BlockKey {
-  int32_t x = 0, y = 0, z = 0;
-  bool operator<(const BlockKey& o) const {
-    return x != o.x ? x < o.x : (y != o.y ? y < o.y : z < o.z);
-  }
-  bool operator==(const BlockKey& o) const { return x == o.x && y == o.y && z == o.z; }
-};
-
 // Wall-clock milliseconds of one integration, per stage, and what happened.
 struct IntegrationReport {
   bool ok = false;
@@ -216,8 +217,9 @@ class WorldMap {
   Polyhedron surface() const;
   const std::map<BlockKey, SurfaceMesh>& blocks() const { return blocks_; }
   const WorldMapConfig& config() const { return config_; }
+  BlockGrid grid() const { return BlockGrid{config_.block_size, config_.block_grid_shift}; }
   // Changes the configuration of the scans to come. Throws std::invalid_argument for an invalid
-  // one, or one with another block size while the map has blocks.
+  // one, or one with another block grid while the map has blocks.
   void setConfig(const WorldMapConfig& config);
   bool empty() const { return blocks_.empty(); }
 
