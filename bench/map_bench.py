@@ -205,10 +205,17 @@ def main():
     build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir,
               "--measure-simplification")
     summary = build_map(os.path.join(args.out, "map.ply"), stats_path)
-    # The map after the first 20 frames (what the growth is measured from), for its composition.
-    early_map = os.path.join(args.out, "map_after_20.ply")
-    subprocess.run([os.path.join(args.bin, "build_map"), args.tum, "--output", early_map, "--max-frames", "20"],
-                   check=True, stdout=subprocess.DEVNULL)
+    # The map after the first 20 frames (what the growth is measured from), for its composition;
+    # and both maps on the block grid of before, walls at multiples of the block size.
+    def quiet_map(output, *extra):
+        subprocess.run([os.path.join(args.bin, "build_map"), args.tum, "--output", output] + list(extra),
+                       check=True, stdout=subprocess.DEVNULL)
+        return output
+
+    early_map = quiet_map(os.path.join(args.out, "map_after_20.ply"), "--max-frames", "20")
+    unshifted = {"final": quiet_map(os.path.join(args.out, "map_shift0.ply"), "--block-grid-shift", "0"),
+                 "after_20": quiet_map(os.path.join(args.out, "map_shift0_after_20.ply"), "--block-grid-shift", "0",
+                                       "--max-frames", "20")}
     print(summary, file=sys.stderr)
     frames = [json.loads(line) for line in open(stats_path)]
     scans_run = [json.loads(line) for line in open(scans_stats_path)]
@@ -260,6 +267,8 @@ def main():
     result["composition_after_20"] = map_composition(early_map)
     result["composition_final"] = map_composition(os.path.join(args.out, "map.ply"))
     result["frontier_on_observed_surface"] = frontier_on_observed_surface(os.path.join(args.out, "map.ply"), points)
+    result["grid_shift_0"] = {when: map_composition(path) for when, path in unshifted.items()}
+    result["grid_shift_0"]["frontier_on_observed_surface"] = frontier_on_observed_surface(unshifted["final"], points)
     for when in ("after_20", "final"):
         composition = result["composition_" + when]
         result["faces_per_obstacle_m2_" + when] = (sum(t["faces"] for t in composition.values()) /
@@ -311,6 +320,14 @@ def main():
             final_type["area_m2"] / max(1e-12, early_type["area_m2"])))
     table += ["", "map faces per m^2 of obstacle surface: %.0f after 20 frames, %.0f at the end" % (
         result["faces_per_obstacle_m2_after_20"], result["faces_per_obstacle_m2_final"])]
+    faces_of = lambda composition: sum(t["faces"] for t in composition.values())
+    shift0 = result["grid_shift_0"]
+    table += ["", "with the block walls at multiples of the block size (--block-grid-shift 0): %d map faces (%d of "
+              "them walls) at the end, %d after 20 frames, growth %.2fx; %d of %d frontier regions specks on observed "
+              "surface" % (faces_of(shift0["final"]), shift0["final"]["block_wall"]["faces"],
+                           faces_of(shift0["after_20"]), faces_of(shift0["final"]) / max(1, faces_of(shift0["after_20"])),
+                           shift0["frontier_on_observed_surface"]["frontier_regions_on_observed_surface"],
+                           shift0["frontier_on_observed_surface"]["frontier_regions"])]
     specks = result["frontier_on_observed_surface"]
     table += ["", "frontier at the end: %d regions, %d of them (%d faces) specks on observed surface (90%% of their "
               "area within 2 cm of the frames' depth points); %.2f of %.2f m^2 of frontier within 2 cm of them" % (

@@ -4,9 +4,10 @@
 //
 // Synthetic maps: a row of 1, 2, 4, 8 and 16 rooms (3 x 3 x 2.5 m, joined by 0.8 m doors, a
 // frontier at the far end), unioned into a world map, planned from the first room to the nearest
-// frontier. With --map, also the saved map (build_map --output), planned from its last keyframe.
-// Each case: tetrahedralization, graph building and search (best of N), cells, nodes expanded,
-// path length. Prints a table on stderr and JSON on stdout. One core, Release.
+// frontier; on the default block grid and, for comparison, on walls at multiples of 4 m. With
+// --map, also the saved map (build_map --output), planned from its last keyframe. Each case:
+// tetrahedralization, graph building and search (best of N), cells, nodes expanded, path length.
+// Prints a table on stderr and JSON on stdout. One core, Release.
 #include <algorithm>
 #include <cstdio>
 #include <cstring>
@@ -32,8 +33,11 @@ pe::Polyhedron box(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi, pe::Fac
   return pe::testing::boxPolyhedron(lo, hi, types);
 }
 
-pe::WorldMap roomRow(int rooms) {
-  const pe::WorldMapConfig config = pe::testing::unionEverythingConfig(4.0);
+// `block_grid_shift`: the map's (0.5, the default, cuts every room into 8 blocks at y = 2 and
+// z = 2; 0 keeps a room in the blocks of its x range).
+pe::WorldMap roomRow(int rooms, double block_grid_shift) {
+  pe::WorldMapConfig config = pe::testing::unionEverythingConfig(4.0);
+  config.block_grid_shift = block_grid_shift;
   pe::WorldMap map(config);
   for (int i = 0; i < rooms; ++i) {
     const double x = 3.2 * i;
@@ -101,22 +105,27 @@ int main(int argc, char** argv) {
   }
   try {
     std::vector<Case> cases;
-    for (int rooms : {1, 2, 4, 8, 16}) {
-      cases.push_back(measure(std::to_string(rooms) + " rooms", roomRow(rooms),
-                              Eigen::Vector3d(1.0, 1.0, 1.0), repeat));
+    const double default_shift = pe::WorldMapConfig().block_grid_shift;
+    for (double shift : {default_shift, 0.0}) {
+      for (int rooms : {1, 2, 4, 8, 16}) {
+        const std::string name =
+            std::to_string(rooms) + " rooms" + (shift == default_shift ? "" : ", shift 0");
+        cases.push_back(
+            measure(name, roomRow(rooms, shift), Eigen::Vector3d(1.0, 1.0, 1.0), repeat));
+      }
     }
     if (!map_path.empty()) {
       const pe::WorldMap map = pe::loadMap(map_path);
       if (map.keyframes().empty()) throw std::runtime_error(map_path + ": no keyframes");
       cases.push_back(measure("shipped frames", map, map.keyframes().back().translation(), repeat));
     }
-    std::fprintf(stderr, "%-15s %8s %8s %9s %8s %8s %8s %8s %8s %8s %9s %8s\n", "map", "faces",
+    std::fprintf(stderr, "%-22s %8s %8s %9s %8s %8s %8s %8s %8s %8s %9s %8s\n", "map", "faces",
                  "cells", "frontiers", "geometry", "points", "tetra", "graph", "plan", "total",
                  "expanded", "goal");
     pe::JsonWriter json;
     json.beginObject().field("repeat", repeat).key("cases").beginArray();
     for (const Case& c : cases) {
-      std::fprintf(stderr, "%-15s %8d %8d %9d %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9d %8s\n",
+      std::fprintf(stderr, "%-22s %8d %8d %9d %8.1f %8.1f %8.1f %8.1f %8.1f %8.1f %9d %8s\n",
                    c.name.c_str(), c.map_faces, c.cells, c.frontier_nodes, c.geometry_ms,
                    c.points_ms, c.tetrahedralize_ms, c.graph_ms, c.plan_ms, c.total(), c.expanded,
                    c.goal_type.c_str());

@@ -614,11 +614,6 @@ void writeText(const std::string& path, const std::string& text) {
   out << text;
 }
 
-std::string readText(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return std::string(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-}
-
 // A map of the unit cube [0, 1]^3 on 2 m blocks shifted by `shift` block edges.
 WorldMap unitCubeMap(double shift) {
   WorldMapConfig config = testing::unionEverythingConfig(2.0);
@@ -651,7 +646,7 @@ TEST(WorldMap, ASavedMapKeepsItsBlockGrid) {
   // Maps saved before the grid could shift have no such comment: their walls are at multiples of
   // the block size.
   saveMap(path, unitCubeMap(0.0));
-  std::string without = readText(path);
+  std::string without = fileBytes(path);
   const std::string unshifted = "comment block_grid_shift 0\n";
   ASSERT_NE(without.find(unshifted), std::string::npos);
   without.erase(without.find(unshifted), unshifted.size());
@@ -661,7 +656,7 @@ TEST(WorldMap, ASavedMapKeepsItsBlockGrid) {
   EXPECT_EQ(old.blocks().size(), 1u);
 
   saveMap(path, map);
-  const std::string text = readText(path);
+  const std::string text = fileBytes(path);
   const std::string comment = "comment block_grid_shift 0.25\n";
   const size_t at = text.find(comment);
   ASSERT_NE(at, std::string::npos);

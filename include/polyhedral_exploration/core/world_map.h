@@ -51,7 +51,9 @@ struct WorldMapConfig {
   // shipped frames, with walls at multiples of 4 m (shift 0), the floor at z ~ 0 held 1,269 of the
   // map's 4,752 faces, 374 of them walls, and 55 of its 97 frontier regions were specks on
   // observed surface (bench/map_bench.py); shifted by half a block, 4,438 faces, 278 of them walls,
-  // and 17 specks of 55 frontier regions.
+  // and 17 specks of 55 frontier regions (now, with the collapse tolerance of
+  // block_simplification.h, 4,178 faces, 251 walls, 20 of 55 shifted against 4,346, 495, 44 of 85
+  // unshifted).
   double block_grid_shift = 0.5;
   // Metres; distance the re-simplification may move obstacles, as the RMS distance of a merged
   // vertex to the planes its vertices absorbed, weighted by area (Garland-Heckbert). An RMS bound
