@@ -138,6 +138,28 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
     block.faces.push_back(face);
     block.face_types.push_back(all.face_types[f]);
   }
+  try {
+    config.validate();  // the grid read from the file
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(path + ": " + error.what());
+  }
+  // Every block inside its cube of that grid (else unions would cut scans to the wrong cubes);
+  // checked on the vertex lists, before the blocks are built and checked as solids.
+  const BlockGrid grid{config.block_size, config.block_grid_shift};
+  const double slack = 1e-9 * std::max(1.0, config.block_size);
+  for (const auto& entry : lists) {
+    const Kernel::Iso_cuboid_3 cube = grid.cubeOf(entry.first);
+    for (const Eigen::Vector3d& v : entry.second.vertices) {
+      for (int axis = 0; axis < 3; ++axis) {
+        if (v[axis] < cube.min()[axis] - slack || v[axis] > cube.max()[axis] + slack) {
+          throw std::runtime_error(path + ": block " + entry.first.text() +
+                                   " lies outside its cube of the file's block grid (block_size " +
+                                   std::to_string(config.block_size) + ", block_grid_shift " +
+                                   std::to_string(config.block_grid_shift) + ")");
+        }
+      }
+    }
+  }
   std::map<BlockKey, SurfaceMesh> blocks;
   for (const auto& entry : lists) {
     try {
@@ -148,32 +170,7 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
     // A broken block would fail every later union of it: refused here, with the reason.
     const std::string defect = blockDefect(blocks.at(entry.first));
     if (!defect.empty()) {
-      throw std::runtime_error(path + ": block (" + std::to_string(entry.first.x) + ", " +
-                               std::to_string(entry.first.y) + ", " +
-                               std::to_string(entry.first.z) + ") is not valid: " + defect);
-    }
-  }
-  try {
-    config.validate();  // the grid read from the file
-  } catch (const std::invalid_argument& error) {
-    throw std::runtime_error(path + ": " + error.what());
-  }
-  // Every block inside its cube of that grid (else unions would cut scans to the wrong cubes).
-  const BlockGrid grid{config.block_size, config.block_grid_shift};
-  const double slack = 1e-9 * std::max(1.0, config.block_size);
-  for (const auto& entry : lists) {
-    const Kernel::Iso_cuboid_3 cube = grid.cubeOf(entry.first);
-    for (const Eigen::Vector3d& v : entry.second.vertices) {
-      for (int axis = 0; axis < 3; ++axis) {
-        if (v[axis] < cube.min()[axis] - slack || v[axis] > cube.max()[axis] + slack) {
-          throw std::runtime_error(path + ": block (" + std::to_string(entry.first.x) + ", " +
-                                   std::to_string(entry.first.y) + ", " +
-                                   std::to_string(entry.first.z) +
-                                   ") lies outside its cube of the file's block grid (block_size " +
-                                   std::to_string(config.block_size) + ", block_grid_shift " +
-                                   std::to_string(config.block_grid_shift) + ")");
-        }
-      }
+      throw std::runtime_error(path + ": block " + entry.first.text() + " is not valid: " + defect);
     }
   }
   WorldMap map(config);

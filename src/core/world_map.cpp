@@ -758,8 +758,7 @@ SurfaceMesh booleanWithTypes(const SurfaceMesh& a_in, const SurfaceMesh& b_in, B
     measureSimplification(rounded, block, tolerance.obstacle_m, times);
     return block;
   } catch (const Rejected& rejection) {
-    throw Rejected(std::string(operation) + " in block (" + std::to_string(key.x) + ", " +
-                   std::to_string(key.y) + ", " + std::to_string(key.z) + "): " + rejection.what());
+    throw Rejected(std::string(operation) + " in block " + key.text() + ": " + rejection.what());
   } catch (const std::exception& error) {
     throw Rejected(std::string(operation) + ": " + reason +
                    "; exact retry failed: " + error.what());

@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <string>
 
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
 
@@ -16,6 +17,10 @@ struct BlockKey {
     return x != o.x ? x < o.x : (y != o.y ? y < o.y : z < o.z);
   }
   bool operator==(const BlockKey& o) const { return x == o.x && y == o.y && z == o.z; }
+  // "(x, y, z)", for messages.
+  std::string text() const {
+    return "(" + std::to_string(x) + ", " + std::to_string(y) + ", " + std::to_string(z) + ")";
+  }
 };
 
 struct BlockGrid {
