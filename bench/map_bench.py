@@ -213,6 +213,11 @@ def main():
         return output
 
     early_map = quiet_map(os.path.join(args.out, "map_after_20.ply"), "--max-frames", "20")
+    # Every frame a view (the keyframe rule off): a union per frame, so that the time per frame can
+    # be compared between frames 20-50 and 150-200 (with the rule, no keyframe falls after 134).
+    every_stats_path = os.path.join(args.out, "stats_every_frame.jsonl")
+    build_map(os.path.join(args.out, "map_every_frame.ply"), every_stats_path, "--keyframe-distance", "0",
+              "--keyframe-angle", "0")
     unshifted = {"final": quiet_map(os.path.join(args.out, "map_shift0.ply"), "--block-grid-shift", "0"),
                  "after_20": quiet_map(os.path.join(args.out, "map_shift0_after_20.ply"), "--block-grid-shift", "0",
                                        "--max-frames", "20")}
@@ -231,6 +236,8 @@ def main():
 
     per_frame = [f["union_ms"] + f["simplify_ms"] for f in ours]
     per_key = [f["union_ms"] + f["simplify_ms"] for f in keyframes]
+    every = [f for f in (json.loads(line) for line in open(every_stats_path)) if "map_faces" in f]
+    every_ms = [f["union_ms"] + f["simplify_ms"] for f in every]
     faces_at = lambda n: ours[min(n, len(ours)) - 1]["map_faces"]
     peer_plain = [r for r in peer if not r["simplify"]]
     peer_simpl = [r for r in peer if r["simplify"]]
@@ -238,10 +245,7 @@ def main():
         "frames": len(frames),
         "keyframes": len(keyframes),
         "failed_unions": sum(1 for f in ours if not f["union_status"].startswith("ok")),
-        "ours_median_ms_per_frame": med(per_frame),
         "ours_median_ms_per_keyframe": med(per_key),
-        "ours_median_ms_frames_20_50": med(per_frame[20:50]),
-        "ours_median_ms_frames_150_200": med(per_frame[150:200]),
         "ours_median_ms_keyframes_first_half": med(per_key[: len(per_key) // 2]),
         "ours_median_ms_keyframes_second_half": med(per_key[len(per_key) // 2:]),
         "ours_map_faces_after_20": faces_at(20),
@@ -255,7 +259,20 @@ def main():
         "simplification_beyond_tolerance_m2": sum(f.get("simplification_beyond_m2", 0.0) for f in scans_run),
         "simplification_max_m": max([f.get("simplification_max_m", 0.0) for f in scans_run] or [0.0]),
         "peer_rows": peer,
+        "every_frame": {
+            "frames": len(every),
+            "unions": sum(1 for f in every if f["keyframe"]),
+            "failed_unions": sum(1 for f in every if not f["union_status"].startswith("ok")),
+            "median_ms_per_frame": med(every_ms),
+            "median_ms_frames_20_50": med(every_ms[20:50]),
+            "median_ms_frames_150_200": med(every_ms[150:200]),
+            "map_faces_after_20": every[min(20, len(every)) - 1]["map_faces"] if every else 0,
+            "map_faces_final": every[-1]["map_faces"] if every else 0,
+        },
     }
+    late_over_early = result["every_frame"]["median_ms_frames_150_200"] / max(
+        1e-9, result["every_frame"]["median_ms_frames_20_50"])
+    result["every_frame"]["late_over_early"] = late_over_early
     # The surface seen, at 20 frames and at the end, for the map's growth between them.
     early, final, points = observed_surface_voxels(args.tum, 20, (0.05, 0.02), args.max_frames)
     for voxel_m in (0.05, 0.02):
@@ -300,11 +317,21 @@ def main():
                                                                  result["manifold3d_simplify_median_ms_per_keyframe"],
                                                                  result["manifold3d_simplify_final_faces"]),
              "",
-             "frames %d, keyframes %d, failed unions %d; ours per frame (all frames): median %.1f ms, "
-             "frames 20-50 %.1f ms, 150-200 %.1f ms; map faces after 20 frames %d, at the end %d" % (
-                 result["frames"], result["keyframes"], result["failed_unions"], result["ours_median_ms_per_frame"],
-                 result["ours_median_ms_frames_20_50"], result["ours_median_ms_frames_150_200"],
+             "frames %d, keyframes %d, failed unions %d; ours per keyframe: median %.0f ms in the first half of the "
+             "keyframes, %.0f ms in the second; map faces after 20 frames %d, at the end %d" % (
+                 result["frames"], result["keyframes"], result["failed_unions"],
+                 result["ours_median_ms_keyframes_first_half"], result["ours_median_ms_keyframes_second_half"],
                  result["ours_map_faces_after_20"], result["ours_map_faces_final"]),
+             "",
+             "every frame a view (--keyframe-distance 0 --keyframe-angle 0): %d frames, %d unioned, %d failed; "
+             "union + simplification per frame: median %.0f ms, frames 20-50 %.0f ms, 150-200 %.0f ms (%.2fx); "
+             "map faces after 20 frames %d, at the end %d (%.2fx)" % (
+                 result["every_frame"]["frames"], result["every_frame"]["unions"],
+                 result["every_frame"]["failed_unions"], result["every_frame"]["median_ms_per_frame"],
+                 result["every_frame"]["median_ms_frames_20_50"], result["every_frame"]["median_ms_frames_150_200"],
+                 late_over_early, result["every_frame"]["map_faces_after_20"],
+                 result["every_frame"]["map_faces_final"],
+                 result["every_frame"]["map_faces_final"] / max(1, result["every_frame"]["map_faces_after_20"])),
              "",
              "growth from 20 frames to the end: map faces %.2fx; surface seen (valid depth points, voxels "
              "of 5 cm) %.2fx, of 2 cm %.2fx" % (
@@ -356,6 +383,8 @@ def main():
     fig, (top, bottom) = plt.subplots(2, 1, figsize=(9, 7), sharex=True)
     index = [f["frame"] for f in ours]
     top.plot(index, [f["map_faces"] for f in ours], label="ours: map faces")
+    top.plot([f["frame"] for f in every],
+             [f["map_faces"] for f in every], ":", label="ours, every frame a view: map faces")
     key_index = [f["frame"] for f in keyframes]
     if len(peer_plain) == len(key_index):
         top.plot(key_index, [r["faces"] for r in peer_plain], "o-", label="manifold3d: map faces")
@@ -363,6 +392,7 @@ def main():
     top.set_ylabel("faces")
     top.legend()
     bottom.plot(index, per_frame, label="ours: union + simplify (ms)")
+    bottom.plot([f["frame"] for f in every], every_ms, ":", label="ours, every frame a view (ms)")
     if len(peer_plain) == len(key_index):
         bottom.plot(key_index, [r["ms"] for r in peer_plain], "o", label="manifold3d union (ms)")
     bottom.set_xlabel("frame")

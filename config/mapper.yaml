@@ -38,6 +38,7 @@ settle_depth: 0.02            # metres: scan vertices within change_tolerance of
 min_region_area: 0.02         # square metres: smaller type regions inside one other region take its type
 keyframe_distance: 0.1        # metres: a scan is unioned only this far ...
 keyframe_angle: 10.0          # degrees: ... or this much turned from every earlier view
+keyframe_news_fraction: 0.05  # ... or when this share of its depth points lies outside the map (0: pose rule alone)
 union_retries: 5              # retries of a failed union with a perturbed scan
 
 # Planner (thesis -t)

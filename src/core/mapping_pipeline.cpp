@@ -1,9 +1,33 @@
 #include "polyhedral_exploration/core/mapping_pipeline.h"
 
+#include <cstdio>
 #include <exception>
 #include <utility>
+#include <vector>
 
 namespace polyhedral_exploration {
+namespace {
+
+// The measured points of `image` every `stride` pixels (rows and columns), nearer than
+// `max_depth_m` (optical-axis depth), in the world frame. Throws std::invalid_argument for
+// intrinsics that do not fit the image.
+std::vector<Eigen::Vector3d> sampledPointsWorld(const DepthImage& image,
+                                                const PinholeIntrinsics& intrinsics,
+                                                const Eigen::Isometry3d& T_world_camera, int stride,
+                                                double min_depth_m, double max_depth_m) {
+  intrinsics.validate(image.width, image.height);
+  std::vector<Eigen::Vector3d> points;
+  for (int v = stride / 2; v < image.height; v += stride) {
+    for (int u = stride / 2; u < image.width; u += stride) {
+      const double depth_m = image.at(u, v);
+      if (!(depth_m >= min_depth_m && depth_m < max_depth_m)) continue;  // missing, NaN, too far
+      points.push_back(T_world_camera * intrinsics.pointAtDepth(u, v, depth_m).cast<double>());
+    }
+  }
+  return points;
+}
+
+}  // namespace
 
 MappingPipeline::MappingPipeline(const ScanToPolyhedronConfig& scan_config, WorldMap map)
     : scan_config_(scan_config), map_(std::move(map)) {
@@ -34,19 +58,42 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
     return report;
   }
   std::string known_view;
-  if (!map_.isNewView(T_world_camera, &known_view)) {
+  const WorldMapConfig& map_config = map_.config();
+  const bool new_pose = map_.isNewView(T_world_camera, &known_view);
+  // A view near a keyframe is still new if its frame sees past what the map knows.
+  const bool test_news = !new_pose && map_config.keyframe_news_fraction > 0.0 && !map_.empty();
+  if (!new_pose && !test_news) {
     report.ok = true;
     report.status = "ok: " + known_view;
     return report;
   }
   const DepthImage& image = depth();
   try {
+    if (test_news) {
+      // Beyond the far frontier (pulled in by far_frontier_erosion) no scan puts a surface: such
+      // points would always count as news.
+      const double max_depth_m =
+          scan_config_.preparation.frontier_distance - map_config.far_frontier_erosion;
+      report.news_fraction = map_.shareOutsideFreeSpace(
+          sampledPointsWorld(image, intrinsics, T_world_camera, kNewsSampleStridePx,
+                             scan_config_.preparation.min_depth, max_depth_m));
+      if (report.news_fraction < map_config.keyframe_news_fraction) {
+        char news[96];
+        std::snprintf(news, sizeof(news), ", %.1f%% of its depth points outside the map",
+                      100.0 * report.news_fraction);
+        report.ok = true;
+        report.status = "ok: " + known_view + news;
+        return report;
+      }
+    }
     const ScanPolyhedronResult scan =
         scanToPolyhedron(image, intrinsics, T_world_camera, scan_config_);
     report.scanned = true;
     report.scan_times = scan.times;
     report.scan_faces = scan.polyhedron.faceCount();
-    report.integration = map_.integrate(scan.polyhedron, T_world_camera);
+    report.integration =
+        map_.integrate(scan.polyhedron, T_world_camera,
+                       test_news ? WorldMap::ViewRule::kNews : WorldMap::ViewRule::kPose);
     report.ok = report.integration.ok;
     report.status = report.integration.status;
     if (scan_world) *scan_world = scan.polyhedron;

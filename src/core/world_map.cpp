@@ -915,6 +915,8 @@ void WorldMapConfig::validate() const {
   if (!(keyframe_distance >= 0.0) || !(keyframe_angle >= 0.0)) {
     throw std::invalid_argument("keyframe_distance and keyframe_angle must be >= 0");
   }
+  if (!(keyframe_news_fraction >= 0.0 && keyframe_news_fraction <= 1.0))
+    throw std::invalid_argument("keyframe_news_fraction must be in [0, 1]");
 }
 
 WorldMap::WorldMap(const WorldMapConfig& config) : config_(config) { config_.validate(); }
@@ -1069,7 +1071,7 @@ Polyhedron WorldMap::settleIntoMap(const Polyhedron& scan_world,
 }
 
 IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
-                                      const Eigen::Isometry3d& T_world_sensor) {
+                                      const Eigen::Isometry3d& T_world_sensor, ViewRule rule) {
   IntegrationReport report;
   StageClock clock, wall;
   const Eigen::Vector3d sensor_world = T_world_sensor.translation();
@@ -1078,7 +1080,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     return report;
   }
   std::string known_view;
-  if (!isNewView(T_world_sensor, &known_view)) {
+  if (rule == ViewRule::kPose && !isNewView(T_world_sensor, &known_view)) {
     report.ok = true;
     report.status = "ok: " + known_view;
     return report;
@@ -1276,6 +1278,23 @@ bool WorldMap::isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* w
     }
   }
   return true;
+}
+
+double WorldMap::shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const {
+  if (points_world.empty()) return 0.0;
+  const BlockGrid grid = this->grid();
+  size_t outside = 0;
+  for (const Eigen::Vector3d& p : points_world) {
+    const BlockKey key = grid.keyOf(p.x(), p.y(), p.z());
+    const auto block = blocks_.find(key);
+    if (block == blocks_.end()) {
+      ++outside;
+    } else if (!isFullCube(block->second) && indexOf(key).outsideDistance(Kernel::Point_3(
+                                                 p.x(), p.y(), p.z())) > config_.change_tolerance) {
+      ++outside;
+    }
+  }
+  return static_cast<double>(outside) / static_cast<double>(points_world.size());
 }
 
 MapStats WorldMap::size() const {

@@ -22,9 +22,9 @@
 #include "polyhedral_exploration/PolyhedralMap.h"
 #include "polyhedral_exploration/SaveMap.h"
 #include "polyhedral_exploration/ScanStats.h"
+#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
-#include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/ros/mapper_parameters.h"
@@ -83,6 +83,7 @@ class MapperNodelet : public nodelet::Nodelet {
     next.scan.reduction.target_faces = config.target_faces;
     next.map.keyframe_distance = config.keyframe_distance;
     next.map.keyframe_angle = config.keyframe_angle;
+    next.map.keyframe_news_fraction = config.keyframe_news_fraction;
     next.map.change_tolerance = config.change_tolerance;
     next.use_tetra_planner = config.use_tetra_planner;
     next.planner.robot_radius = config.robot_radius;

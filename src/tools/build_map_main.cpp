@@ -213,6 +213,9 @@ int run(const Arguments& args) {
           .field("welds_refused", report.welds_refused)
           .field("intersection_vertices", report.intersection_vertices)
           .field("unsimplified_faces", report.unsimplified_faces);
+      // Tested only for views near a keyframe (WorldMapConfig::keyframe_news_fraction).
+      if (frame_report.news_fraction >= 0.0)
+        line.field("news_fraction", frame_report.news_fraction);
       if (args.map.measure_simplification) {
         line.field("simplification_measured_m2", report.simplification_measured_m2)
             .field("simplification_beyond_m2", report.simplification_beyond_m2)

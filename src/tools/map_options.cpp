@@ -43,6 +43,8 @@ const MapSwitch kMapSwitches[] = {
      "a scan is unioned only this far (metres) ..."},
     {"keyframe-angle", &WorldMapConfig::keyframe_angle,
      "... or this much turned (degrees) from earlier views"},
+    {"keyframe-news-fraction", &WorldMapConfig::keyframe_news_fraction,
+     "... or when this share of its depth points lies outside the map; 0 = the pose rule alone"},
     {"union-retries", nullptr, "retries of a failed union with a slightly shrunk scan"},
 };
 constexpr int kMapSwitchCount = sizeof(kMapSwitches) / sizeof(kMapSwitches[0]);

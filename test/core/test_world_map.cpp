@@ -478,6 +478,69 @@ struct RoomScans {
   }
 };
 
+// A view from a keyframe's very pose is still unioned when its frame sees past the map: a wall in
+// front of the camera, then the same wall with a window in it through which the room's far wall
+// shows (a third of the frame, 0.6 m beyond the map's free space), then the wall again. The pose
+// rule alone takes the first view only.
+TEST(MappingPipeline, AViewAtAKeyframesPoseThatSeesPastTheMapIsUnioned) {
+  RoomScans room;
+  room.scene.room = {{-3.0, -1.5, -2.0}, {1.5, 1.5, 2.0}};
+  room.scene.obstacles.clear();
+  testing::BoxScene wall = room.scene, window = room.scene;
+  wall.obstacles.push_back({{0.8, -1.5, -2.0}, {0.9, 1.5, 2.0}});
+  window.obstacles.push_back({{0.8, -1.5, -2.0}, {0.9, -0.2, 2.0}});
+  window.obstacles.push_back({{0.8, 0.2, -2.0}, {0.9, 1.5, 2.0}});
+  const Eigen::Isometry3d T = testing::lookAlongX(Eigen::Vector3d::Zero());
+  auto frame = [&](const testing::BoxScene& scene) {
+    return testing::renderDepth(scene, T, room.intrinsics, 160, 120);
+  };
+  for (const double news_fraction : {0.05, 0.0}) {
+    WorldMapConfig config;
+    config.keyframe_news_fraction = news_fraction;
+    MappingPipeline pipeline(room.config, WorldMap(config));
+    const FrameReport first = pipeline.process(frame(wall), room.intrinsics, T);
+    ASSERT_TRUE(first.ok && first.integration.keyframe) << first.status;
+    EXPECT_LT(first.news_fraction, 0.0) << "a new pose needs no news test";
+    const double volume = pipeline.map().stats().volume_m3;
+    const FrameReport through = pipeline.process(frame(window), room.intrinsics, T);
+    ASSERT_TRUE(through.ok) << through.status;
+    if (news_fraction > 0.0) {
+      EXPECT_GT(through.news_fraction, 0.25);
+      EXPECT_LT(through.news_fraction, 0.45);
+      EXPECT_TRUE(through.scanned && through.integration.keyframe) << through.status;
+      // The window's cone of free space, 0.4 x 0.6 m behind the wall, and more.
+      EXPECT_GT(pipeline.map().stats().volume_m3, volume + 0.2);
+    } else {
+      EXPECT_FALSE(through.scanned) << through.status;
+      EXPECT_EQ(pipeline.map().stats().volume_m3, volume);
+    }
+    const int faces = pipeline.map().size().faces;
+    const FrameReport again = pipeline.process(frame(wall), room.intrinsics, T);
+    EXPECT_TRUE(again.ok && !again.scanned) << again.status;
+    EXPECT_EQ(again.status.rfind("ok: no new view", 0), 0u) << again.status;
+    if (news_fraction > 0.0) EXPECT_LT(again.news_fraction, 0.01);
+    EXPECT_EQ(pipeline.map().size().faces, faces);
+  }
+}
+
+TEST(WorldMap, ShareOutsideFreeSpaceCountsPointsBeyondTheTolerance) {
+  WorldMapConfig config;
+  config.change_tolerance = 0.05;
+  WorldMap map(config);
+  EXPECT_EQ(map.shareOutsideFreeSpace({Eigen::Vector3d(0.5, 0.5, 0.5)}), 1.0) << "no block yet";
+  ASSERT_TRUE(
+      map.integrate(boxPolyhedron({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, allOf(FaceType::kObstacle)),
+                    Eigen::Isometry3d::Identity())
+          .ok);
+  const std::vector<Eigen::Vector3d> points = {{0.5, 0.5, 0.5},   // inside the free space
+                                               {1.03, 0.5, 0.5},  // outside, within the tolerance
+                                               {1.2, 0.5, 0.5},   // outside, beyond it
+                                               {0.5, 0.5, -0.3},  // beyond it, below
+                                               {9.0, 9.0, 9.0}};  // in no block
+  EXPECT_DOUBLE_EQ(map.shareOutsideFreeSpace(points), 3.0 / 5.0);
+  EXPECT_EQ(map.shareOutsideFreeSpace({}), 0.0);
+}
+
 // The bar is no failed union at all; today none of these 100 scans is rejected, but at times one
 // was (the exact union left block-wall faces a few nanometres off their wall, which rounding and
 // every retry kept crossing). A rejected scan must leave the map valid, which is what this test
@@ -692,6 +755,8 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
       {"collapse_deviation_factor", &WorldMapConfig::collapse_deviation_factor, -1.0},
       {"min_region_area", &WorldMapConfig::min_region_area,
        std::numeric_limits<double>::quiet_NaN()},
+      {"keyframe_news_fraction", &WorldMapConfig::keyframe_news_fraction, 1.5},
+      {"keyframe_news_fraction", &WorldMapConfig::keyframe_news_fraction, -0.1},
   };
   for (const Bad& entry : bad) {
     WorldMapConfig config;
@@ -730,7 +795,7 @@ TEST(WorldMapTum, AllShippedFramesIntegrateWithoutFailure) {
     const FrameReport report = pipeline.process(
         [&]() -> const DepthImage& { return depth = readTumDepthPng(frame.depth_path); },
         PinholeIntrinsics(), frame.T_world_camera);
-    if (!report.scanned) {  // a view the map has (its PNG was not read), or a rejected frame
+    if (!report.scanned) {  // a view the map has (tested for news, not scanned)
       EXPECT_EQ(report.status.rfind("ok: no new view", 0), 0u)
           << "frame " << i << ": " << report.status;
       continue;

@@ -187,11 +187,11 @@ class MapperPipelineTest(unittest.TestCase):
         self.assertEqual(stats.map_faces, 0, "that mapper's map stays empty")
 
     def test_c_live_parameters_take_effect(self):
-        """dynamic_reconfigure: a new robot radius is taken; keyframe_distance 5 m makes every
-        view a known one (the map no longer unions anything)."""
+        """dynamic_reconfigure: a new robot radius is taken; keyframe_distance 5 m (and no news
+        rule) makes every view a known one (the map no longer unions anything)."""
         client = dynamic_reconfigure.client.Client("/mapper", timeout=30)
         result = client.update_configuration({"robot_radius": 0.3, "keyframe_distance": 5.0,
-                                              "keyframe_angle": 180.0})
+                                              "keyframe_angle": 180.0, "keyframe_news_fraction": 0.0})
         self.assertAlmostEqual(result["robot_radius"], 0.3)
         player = LockstepPlayer(self.bag, frame_timeout_s=60.0, max_frames=3)
         player.wait_for_pipeline()

@@ -23,6 +23,9 @@ struct FrameReport {
   std::string status;
   ScanStageTimes scan_times;
   int scan_faces = 0;
+  // For a view the pose rule calls known: the share of its sampled depth points outside the map's
+  // free space (WorldMapConfig::keyframe_news_fraction); -1 when not tested.
+  double news_fraction = -1.0;
   IntegrationReport integration;
   // Wall-clock milliseconds of the whole frame in process(): the stages above and what lies
   // between them (the DepthSource, the keyframe rule, conversions, storing the changed blocks).
@@ -35,8 +38,13 @@ class MappingPipeline {
   // scan configuration.
   MappingPipeline(const ScanToPolyhedronConfig& scan_config, WorldMap map);
 
-  // Where a frame's depth image comes from; called only for a new view (a repeated view costs no
-  // reading or decoding). An exception it throws propagates to the caller of process().
+  // The news test (WorldMapConfig::keyframe_news_fraction) samples every this many pixels, in
+  // rows and columns: ~1,200 points of a 640x480 frame, ~3 ms against the map.
+  static constexpr int kNewsSampleStridePx = 16;
+
+  // Where a frame's depth image comes from; called only for a new view or one to test for news (a
+  // repeated view costs no reading or decoding when keyframe_news_fraction is 0). An exception it
+  // throws propagates to the caller of process().
   using DepthSource = std::function<const DepthImage&()>;
 
   // A depth frame taken from T_world_camera (optical frame). Never throws for bad data: the

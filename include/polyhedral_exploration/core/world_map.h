@@ -126,6 +126,14 @@ struct WorldMapConfig {
   // surface. 0 and 0: every scan is unioned.
   double keyframe_distance = 0.10;
   double keyframe_angle = 10.0;
+  // ... or, however near a keyframe, when at least this share of the depth frame's points (sampled
+  // every MappingPipeline::kNewsSampleStridePx pixels, nearer than the far frontier) lies outside
+  // the map's free space by more than change_tolerance: a view beside a keyframe that sees past
+  // what the keyframes saw (MappingPipeline tests it; the test reads every frame's depth). 0: the
+  // pose rule alone. On the shipped frames, 0.05 takes 24 views instead of 18 (9 of them for their
+  // news) and 16% more observed surface (12.6 against 10.9 m^2); of the 185 frames tested, the
+  // median sees 0.1% of its points outside the map, the most 18%.
+  double keyframe_news_fraction = 0.05;
   // Failed unions are retried with the scan shrunk towards the sensor by a little more (1, 3, 9,
   // 27, 81 mm) and shifted by half that: the failures come from near-coincident surfaces, which a
   // perturbation separates.
@@ -201,16 +209,26 @@ class WorldMap {
  public:
   explicit WorldMap(const WorldMapConfig& config = WorldMapConfig());
 
+  // How integrate() decides that a scan comes from a new view.
+  enum class ViewRule {
+    kPose,  // the keyframe rule: keyframe_distance or keyframe_angle from every earlier view
+    kNews,  // the caller found that the view sees news (keyframe_news_fraction): always new
+  };
+
   // Unions a closed, outward-oriented scan polyhedron (world frame) taken from sensor pose
-  // T_world_sensor into the map (subject to the keyframe rule). Never throws for bad input: the
+  // T_world_sensor into the map (from a new view, by `rule`). Never throws for bad input: the
   // report says why it was refused.
-  IntegrationReport integrate(const Polyhedron& scan_world,
-                              const Eigen::Isometry3d& T_world_sensor);
+  IntegrationReport integrate(const Polyhedron& scan_world, const Eigen::Isometry3d& T_world_sensor,
+                              ViewRule rule = ViewRule::kPose);
 
   // Whether integrate() would union a scan from this sensor pose (the keyframe rule): callers may
   // skip computing the scans of views the map already has. `why` (if given) says which keyframe
   // the view repeats.
   bool isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why = nullptr) const;
+  // The share of `points_world` (measured surface points, world frame) that lie outside the map's
+  // free space by more than change_tolerance: a point in no block counts as outside, one in a full
+  // block as inside. 0 for no points.
+  double shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const;
 
   // Counts and memory only (cheap: no areas or volume).
   MapStats size() const;
