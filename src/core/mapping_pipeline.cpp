@@ -60,8 +60,9 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
   std::string known_view;
   const WorldMapConfig& map_config = map_.config();
   const bool new_pose = map_.isNewView(T_world_camera, &known_view);
-  // A view near a keyframe is still new if its frame sees past what the map knows.
-  const bool test_news = !new_pose && map_config.keyframe_news_fraction > 0.0 && !map_.empty();
+  // A view near a keyframe (not at one) is still new if its frame sees past what the map knows.
+  const bool test_news = !new_pose && map_config.keyframe_news_fraction > 0.0 && !map_.empty() &&
+                         !map_.standsAtKeyframe(T_world_camera);
   if (!new_pose && !test_news) {
     report.ok = true;
     report.status = "ok: " + known_view;

@@ -1261,23 +1261,33 @@ int WorldMap::weldBlocks() {
 }
 
 bool WorldMap::isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why) const {
+  return !nearKeyframe(T_world_sensor, 1.0, why);
+}
+
+bool WorldMap::standsAtKeyframe(const Eigen::Isometry3d& T_world_sensor) const {
+  return nearKeyframe(T_world_sensor, kStandingStillShare, nullptr);
+}
+
+bool WorldMap::nearKeyframe(const Eigen::Isometry3d& T_world_sensor, double share,
+                            std::string* why) const {
   const Eigen::Vector3d sensor_world = T_world_sensor.translation();
   for (size_t k = 0; k < keyframes_.size(); ++k) {
     const double distance = (keyframes_[k].translation() - sensor_world).norm();
     const double angle_deg =
         Eigen::AngleAxisd(keyframes_[k].linear().transpose() * T_world_sensor.linear()).angle() *
         180.0 / M_PI;
-    if (distance < config_.keyframe_distance && angle_deg < config_.keyframe_angle) {
+    if (distance < share * config_.keyframe_distance &&
+        angle_deg < share * config_.keyframe_angle) {
       if (why) {
         char text[128];
         std::snprintf(text, sizeof(text), "no new view (%.0f mm and %.1f deg from keyframe %zu)",
                       1000 * distance, angle_deg, k);
         *why = text;
       }
-      return false;
+      return true;
     }
   }
-  return true;
+  return false;
 }
 
 double WorldMap::shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const {

@@ -478,11 +478,12 @@ struct RoomScans {
   }
 };
 
-// A view from a keyframe's very pose is still unioned when its frame sees past the map: a wall in
-// front of the camera, then the same wall with a window in it through which the room's far wall
-// shows (a third of the frame, 0.6 m beyond the map's free space), then the wall again. The pose
-// rule alone takes the first view only.
-TEST(MappingPipeline, AViewAtAKeyframesPoseThatSeesPastTheMapIsUnioned) {
+// A view 3 cm from a keyframe is still unioned when its frame sees past the map: a wall in front
+// of the camera, then the same wall with a window in it through which the room's far wall shows
+// (a third of the frame, 0.6 m beyond the map's free space), then the wall again, 3 cm on. The
+// pose rule alone takes the first view only; and the window seen from the first keyframe's very
+// pose is left alone (a sensor standing still).
+TEST(MappingPipeline, AViewBesideAKeyframeThatSeesPastTheMapIsUnioned) {
   RoomScans room;
   room.scene.room = {{-3.0, -1.5, -2.0}, {1.5, 1.5, 2.0}};
   room.scene.obstacles.clear();
@@ -490,19 +491,25 @@ TEST(MappingPipeline, AViewAtAKeyframesPoseThatSeesPastTheMapIsUnioned) {
   wall.obstacles.push_back({{0.8, -1.5, -2.0}, {0.9, 1.5, 2.0}});
   window.obstacles.push_back({{0.8, -1.5, -2.0}, {0.9, -0.2, 2.0}});
   window.obstacles.push_back({{0.8, 0.2, -2.0}, {0.9, 1.5, 2.0}});
-  const Eigen::Isometry3d T = testing::lookAlongX(Eigen::Vector3d::Zero());
-  auto frame = [&](const testing::BoxScene& scene) {
-    return testing::renderDepth(scene, T, room.intrinsics, 160, 120);
+  const Eigen::Isometry3d T = testing::lookAlongX(Eigen::Vector3d::Zero()),
+                          T_beside = testing::lookAlongX(Eigen::Vector3d(0.0, 0.03, 0.0)),
+                          T_on = testing::lookAlongX(Eigen::Vector3d(0.0, 0.06, 0.0));
+  auto frame = [&](const testing::BoxScene& scene, const Eigen::Isometry3d& pose) {
+    return testing::renderDepth(scene, pose, room.intrinsics, 160, 120);
   };
   for (const double news_fraction : {0.05, 0.0}) {
     WorldMapConfig config;
     config.keyframe_news_fraction = news_fraction;
     MappingPipeline pipeline(room.config, WorldMap(config));
-    const FrameReport first = pipeline.process(frame(wall), room.intrinsics, T);
+    const FrameReport first = pipeline.process(frame(wall, T), room.intrinsics, T);
     ASSERT_TRUE(first.ok && first.integration.keyframe) << first.status;
     EXPECT_LT(first.news_fraction, 0.0) << "a new pose needs no news test";
     const double volume = pipeline.map().stats().volume_m3;
-    const FrameReport through = pipeline.process(frame(window), room.intrinsics, T);
+    const FrameReport standing = pipeline.process(frame(window, T), room.intrinsics, T);
+    EXPECT_TRUE(standing.ok && !standing.scanned) << standing.status;
+    EXPECT_LT(standing.news_fraction, 0.0) << "not tested at a keyframe's pose";
+    const FrameReport through =
+        pipeline.process(frame(window, T_beside), room.intrinsics, T_beside);
     ASSERT_TRUE(through.ok) << through.status;
     if (news_fraction > 0.0) {
       EXPECT_GT(through.news_fraction, 0.25);
@@ -515,7 +522,7 @@ TEST(MappingPipeline, AViewAtAKeyframesPoseThatSeesPastTheMapIsUnioned) {
       EXPECT_EQ(pipeline.map().stats().volume_m3, volume);
     }
     const int faces = pipeline.map().size().faces;
-    const FrameReport again = pipeline.process(frame(wall), room.intrinsics, T);
+    const FrameReport again = pipeline.process(frame(wall, T_on), room.intrinsics, T_on);
     EXPECT_TRUE(again.ok && !again.scanned) << again.status;
     EXPECT_EQ(again.status.rfind("ok: no new view", 0), 0u) << again.status;
     if (news_fraction > 0.0) EXPECT_LT(again.news_fraction, 0.01);

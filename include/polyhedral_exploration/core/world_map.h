@@ -126,12 +126,13 @@ struct WorldMapConfig {
   // surface. 0 and 0: every scan is unioned.
   double keyframe_distance = 0.10;
   double keyframe_angle = 10.0;
-  // ... or, however near a keyframe, when at least this share of the depth frame's points (sampled
+  // ... or, however near a keyframe (but not standing at one, see WorldMap::standsAtKeyframe),
+  // when at least this share of the depth frame's points (sampled
   // every MappingPipeline::kNewsSampleStridePx pixels, nearer than the far frontier) lies outside
   // the map's free space by more than change_tolerance: a view beside a keyframe that sees past
   // what the keyframes saw (MappingPipeline tests it; the test reads every frame's depth). 0: the
   // pose rule alone. On the shipped frames, 0.05 takes 24 views instead of 18 (9 of them for their
-  // news) and 16% more observed surface (12.6 against 10.9 m^2); of the 185 frames tested, the
+  // news) and 16% more observed surface (12.6 against 10.9 m^2); of the 182 frames tested, the
   // median sees 0.1% of its points outside the map, the most 18%.
   double keyframe_news_fraction = 0.05;
   // Failed unions are retried with the scan shrunk towards the sensor by a little more (1, 3, 9,
@@ -225,6 +226,12 @@ class WorldMap {
   // skip computing the scans of views the map already has. `why` (if given) says which keyframe
   // the view repeats.
   bool isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why = nullptr) const;
+  // Whether the sensor stands (nearly) where a keyframe was taken: within kStandingStillShare of
+  // keyframe_distance and keyframe_angle of it. The news rule leaves such views alone: the map has
+  // a scan from there, and what it still calls news there (points its reduced scans cut corners
+  // before) would be scanned again with every frame of a sensor standing still.
+  bool standsAtKeyframe(const Eigen::Isometry3d& T_world_sensor) const;
+  static constexpr double kStandingStillShare = 0.1;
   // The share of `points_world` (measured surface points, world frame) that lie outside the map's
   // free space by more than change_tolerance: a point in no block counts as outside, one in a full
   // block as inside. 0 for no points.
@@ -260,6 +267,9 @@ class WorldMap {
   }
 
  private:
+  // Whether a keyframe lies within `share` of keyframe_distance and keyframe_angle of the pose;
+  // `why` (if given) names it.
+  bool nearKeyframe(const Eigen::Isometry3d& T_world_sensor, double share, std::string* why) const;
   struct BlockIndex;  // AABB tree and inside test of a block, built when first needed
   const BlockIndex& indexOf(const BlockKey& key) const;
   // Stores `block` as block `key`, in canonical form (rebuilt from its vertex and face lists, as
