@@ -39,7 +39,8 @@ class MappingPipeline {
   MappingPipeline(const ScanToPolyhedronConfig& scan_config, WorldMap map);
 
   // The news test (WorldMapConfig::keyframe_news_fraction) samples every this many pixels, in
-  // rows and columns: ~1,200 points of a 640x480 frame, ~3 ms against the map.
+  // rows and columns: ~1,200 points of a 640x480 frame (build_map on the shipped frames: 7.9 ms a
+  // tested frame, median, reading its PNG included).
   static constexpr int kNewsSampleStridePx = 16;
 
   // Where a frame's depth image comes from; called only for a new view or one to test for news (a
