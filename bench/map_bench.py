@@ -214,7 +214,7 @@ def main():
 
     early_map = quiet_map(os.path.join(args.out, "map_after_20.ply"), "--max-frames", "20")
     # Every frame a view (the keyframe rule off): a union per frame, so that the time per frame can
-    # be compared between frames 20-50 and 150-200 (with the rule, no keyframe falls after 134).
+    # be compared between frames 20-50 and 150-200 (with the rules, no keyframe falls after 162).
     every_stats_path = os.path.join(args.out, "stats_every_frame.jsonl")
     build_map(os.path.join(args.out, "map_every_frame.ply"), every_stats_path, "--keyframe-distance", "0",
               "--keyframe-angle", "0")
@@ -268,11 +268,9 @@ def main():
             "median_ms_frames_150_200": med(every_ms[150:200]),
             "map_faces_after_20": every[min(20, len(every)) - 1]["map_faces"] if every else 0,
             "map_faces_final": every[-1]["map_faces"] if every else 0,
+            "late_over_early": med(every_ms[150:200]) / max(1e-9, med(every_ms[20:50])),
         },
     }
-    late_over_early = result["every_frame"]["median_ms_frames_150_200"] / max(
-        1e-9, result["every_frame"]["median_ms_frames_20_50"])
-    result["every_frame"]["late_over_early"] = late_over_early
     # The surface seen, at 20 frames and at the end, for the map's growth between them.
     early, final, points = observed_surface_voxels(args.tum, 20, (0.05, 0.02), args.max_frames)
     for voxel_m in (0.05, 0.02):
@@ -329,7 +327,7 @@ def main():
                  result["every_frame"]["frames"], result["every_frame"]["unions"],
                  result["every_frame"]["failed_unions"], result["every_frame"]["median_ms_per_frame"],
                  result["every_frame"]["median_ms_frames_20_50"], result["every_frame"]["median_ms_frames_150_200"],
-                 late_over_early, result["every_frame"]["map_faces_after_20"],
+                 result["every_frame"]["late_over_early"], result["every_frame"]["map_faces_after_20"],
                  result["every_frame"]["map_faces_final"],
                  result["every_frame"]["map_faces_final"] / max(1, result["every_frame"]["map_faces_after_20"])),
              "",

@@ -92,9 +92,9 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
     report.scanned = true;
     report.scan_times = scan.times;
     report.scan_faces = scan.polyhedron.faceCount();
+    // The view is new (its pose or its news said so above): integrate() need not ask again.
     report.integration =
-        map_.integrate(scan.polyhedron, T_world_camera,
-                       test_news ? WorldMap::ViewRule::kNews : WorldMap::ViewRule::kPose);
+        map_.integrate(scan.polyhedron, T_world_camera, WorldMap::ViewRule::kNewView);
     report.ok = report.integration.ok;
     report.status = report.integration.status;
     if (scan_world) *scan_world = scan.polyhedron;

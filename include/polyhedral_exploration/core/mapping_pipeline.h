@@ -44,8 +44,8 @@ class MappingPipeline {
   static constexpr int kNewsSampleStridePx = 16;
 
   // Where a frame's depth image comes from; called only for a new view or one to test for news (a
-  // repeated view costs no reading or decoding when keyframe_news_fraction is 0). An exception it
-  // throws propagates to the caller of process().
+  // view at a keyframe's pose, or any known view when keyframe_news_fraction is 0, costs no reading
+  // or decoding). An exception it throws propagates to the caller of process().
   using DepthSource = std::function<const DepthImage&()>;
 
   // A depth frame taken from T_world_camera (optical frame). Never throws for bad data: the

@@ -212,8 +212,9 @@ class WorldMap {
 
   // How integrate() decides that a scan comes from a new view.
   enum class ViewRule {
-    kPose,  // the keyframe rule: keyframe_distance or keyframe_angle from every earlier view
-    kNews,  // the caller found that the view sees news (keyframe_news_fraction): always new
+    kPose,     // the keyframe rule: keyframe_distance or keyframe_angle from every earlier view
+    kNewView,  // the caller decided the view is new (MappingPipeline: by the pose rule, or because
+               // its frame sees news, keyframe_news_fraction)
   };
 
   // Unions a closed, outward-oriented scan polyhedron (world frame) taken from sensor pose
