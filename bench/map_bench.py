@@ -236,6 +236,9 @@ def main():
 
     per_frame = [f["union_ms"] + f["simplify_ms"] for f in ours]
     per_key = [f["union_ms"] + f["simplify_ms"] for f in keyframes]
+    # All of integrate(): also the news tests of the blocks, the checks of every result and the welds
+    # (validate_ms) and what no stage covers (other_ms). manifold3d's union needs no such checks.
+    per_key_whole = [f["union_ms"] + f["simplify_ms"] + f["validate_ms"] + f["other_ms"] for f in keyframes]
     every = [f for f in (json.loads(line) for line in open(every_stats_path)) if "map_faces" in f]
     every_ms = [f["union_ms"] + f["simplify_ms"] for f in every]
     faces_at = lambda n: ours[min(n, len(ours)) - 1]["map_faces"]
@@ -246,6 +249,7 @@ def main():
         "keyframes": len(keyframes),
         "failed_unions": sum(1 for f in ours if not f["union_status"].startswith("ok")),
         "ours_median_ms_per_keyframe": med(per_key),
+        "ours_median_ms_per_keyframe_whole_integrate": med(per_key_whole),
         "ours_median_ms_keyframes_first_half": med(per_key[: len(per_key) // 2]),
         "ours_median_ms_keyframes_second_half": med(per_key[len(per_key) // 2:]),
         "ours_map_faces_after_20": faces_at(20),
@@ -309,6 +313,8 @@ def main():
     table = ["| method | median ms / keyframe union | faces at the end |", "|---|---:|---:|",
              "| ours (blocks, corefinement, re-simplified) | %.0f | %d |" % (result["ours_median_ms_per_keyframe"],
                                                                            result["ours_map_faces_final"]),
+             "| ours, all of integrate() (news tests of the blocks, checks, welds too) | %.0f | %d |" % (
+                 result["ours_median_ms_per_keyframe_whole_integrate"], result["ours_map_faces_final"]),
              "| manifold3d union | %.0f | %d |" % (result["manifold3d_median_ms_per_keyframe"],
                                                  result["manifold3d_final_faces"]),
              "| manifold3d union + simplify(%g) | %.0f | %d |" % (args.tolerance,
