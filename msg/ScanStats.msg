@@ -10,6 +10,8 @@ uint32 welded_clusters        # clusters of vertices under 1 um apart welded in 
 uint32 welds_refused          # such clusters left: welding would break their block's validity
 uint32 intersection_vertices  # vertices the unions cut (intersection curves; union time grows with them)
 uint32 unsimplified_faces     # faces of the unions' results before re-simplification
+float64 news_fraction         # share of the frame's sampled depth points outside the map's free
+                              # space (keyframe_news_fraction tests it beside a keyframe); -1: not tested
 
 float64 scan_ms               # depth frame -> world-frame polyhedron (0 for a known view)
 float64 union_ms              # settling into the map, clipping to blocks and unions, milliseconds

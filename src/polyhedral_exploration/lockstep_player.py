@@ -142,7 +142,7 @@ def stats_to_dict(s):
             "keyframe": s.keyframe, "union_status": s.union_status, "retries": s.retries,
             "welded_clusters": s.welded_clusters, "welds_refused": s.welds_refused,
             "intersection_vertices": s.intersection_vertices, "unsimplified_faces": s.unsimplified_faces,
-            "scan_ms": s.scan_ms,
+            "news_fraction": s.news_fraction, "scan_ms": s.scan_ms,
             "union_ms": s.union_ms, "simplify_ms": s.simplify_ms, "validate_ms": s.validate_ms, "other_ms": s.other_ms,
             "frame_ms": s.frame_ms, "plan_ms": s.plan_ms, "total_ms": s.total_ms, "scan_faces": s.scan_faces,
             "map_blocks": s.map_blocks, "map_faces": s.map_faces,

@@ -184,6 +184,7 @@ class MapperNodelet : public nodelet::Nodelet {
     stats.welds_refused = report.integration.welds_refused;
     stats.intersection_vertices = report.integration.intersection_vertices;
     stats.unsimplified_faces = report.integration.unsimplified_faces;
+    stats.news_fraction = report.news_fraction;
     stats.scan_ms = report.scan_times.total();
     stats.union_ms = report.integration.unionStageMs();
     stats.simplify_ms = report.integration.simplify_ms;
