@@ -937,43 +937,65 @@ namespace {
 using ScanPrimitive = CGAL::AABB_face_graph_triangle_primitive<SurfaceMesh>;
 using ScanTree = CGAL::AABB_tree<CGAL::AABB_traits<Kernel, ScanPrimitive>>;
 
-// A point on the scan's surface, the area it stands for, and whether it is observed surface (on an
-// obstacle face) rather than frontier.
+// A point on the scan's surface, the area it stands for, whether it is observed surface (on an
+// obstacle face) rather than frontier, and the scan vertex it lies at (-1: none).
 struct SurfaceSample {
   Kernel::Point_3 point;
   double area_m2;
   bool observed;
+  int32_t vertex;
 };
 
-// Points on the scan's surface, at most `spacing` apart on large faces, binned by block.
+// Points on the scan's surface, binned by block: on each face its corners and the centres of cells
+// at most `spacing` wide in strips parallel to its longest edge (as many strips as its height
+// needs: a side face, metres long and centimetres wide, takes a few dozen points, not the ~800 of a
+// lattice as fine along every edge). Each stands for an equal share of its face's area.
 std::map<BlockKey, std::vector<SurfaceSample>> surfaceSamples(const SurfaceMesh& scan,
                                                               const BlockGrid& grid,
                                                               double spacing) {
   std::map<BlockKey, std::vector<SurfaceSample>> bins;
-  double area = 0.0;
-  bool observed = false;
-  auto add = [&](const Kernel::Point_3& p) {
-    bins[grid.keyOf(p.x(), p.y(), p.z())].push_back(SurfaceSample{p, area, observed});
-  };
+  std::vector<SurfaceSample> face_samples;
   for (Face f : scan.faces()) {
-    observed = faceTypeOf(scan, f) == FaceType::kObstacle;
-    const auto h = scan.halfedge(f);
-    const Kernel::Point_3 a = scan.point(scan.source(h)), b = scan.point(scan.target(h)),
-                          c = scan.point(scan.target(scan.next(h)));
-    const double longest =
-        std::sqrt(std::max({CGAL::squared_distance(a, b), CGAL::squared_distance(b, c),
-                            CGAL::squared_distance(c, a)}));
-    const int n = std::max(1, static_cast<int>(std::ceil(longest / spacing)));
-    area = std::sqrt(CGAL::squared_area(a, b, c)) / ((n + 1) * (n + 2) / 2 + 1);
-    for (int i = 0; i <= n; ++i) {
-      for (int j = 0; i + j <= n; ++j) {
-        const double u = static_cast<double>(i) / n, v = static_cast<double>(j) / n,
-                     w = 1.0 - u - v;
-        add(Kernel::Point_3(u * a.x() + v * b.x() + w * c.x(), u * a.y() + v * b.y() + w * c.y(),
-                            u * a.z() + v * b.z() + w * c.z()));
+    const bool observed = faceTypeOf(scan, f) == FaceType::kObstacle;
+    // Corners from the longest edge (p, q) round to r.
+    std::array<Vertex, 3> corner;
+    int k = 0;
+    for (Vertex v : CGAL::vertices_around_face(scan.halfedge(f), scan)) corner[k++] = v;
+    double longest = -1.0;
+    for (int i = 0; i < 3; ++i) {
+      const double length =
+          CGAL::squared_distance(scan.point(corner[i]), scan.point(corner[(i + 1) % 3]));
+      if (length > longest) {
+        longest = length;
+        k = i;
       }
     }
-    add(CGAL::centroid(a, b, c));
+    std::rotate(corner.begin(), corner.begin() + k, corner.end());
+    const Kernel::Point_3 &p = scan.point(corner[0]), &q = scan.point(corner[1]),
+                          &r = scan.point(corner[2]);
+    const double area = std::sqrt(CGAL::squared_area(p, q, r));
+    const double length = std::sqrt(longest), height = length > 0.0 ? 2.0 * area / length : 0.0;
+    face_samples.clear();
+    auto add = [&](const Kernel::Point_3& point, Vertex vertex) {
+      face_samples.push_back(SurfaceSample{
+          point, 0.0, observed, vertex == Vertex() ? -1 : static_cast<int32_t>(vertex.idx())});
+    };
+    add(p, corner[0]);
+    add(q, corner[1]);
+    add(r, corner[2]);
+    // The centres of cells about `spacing` wide along strips parallel to (p, q).
+    const int strips = std::max(1, static_cast<int>(std::ceil(height / spacing)));
+    for (int strip = 0; strip < strips; ++strip) {
+      const double t = (strip + 0.5) / strips;
+      const Kernel::Point_3 from = p + t * (r - p), to = q + t * (r - q);
+      const int cells = std::max(1, static_cast<int>(std::ceil((1.0 - t) * length / spacing)));
+      for (int cell = 0; cell < cells; ++cell)
+        add(from + ((cell + 0.5) / cells) * (to - from), Vertex());
+    }
+    for (SurfaceSample& sample : face_samples) {
+      sample.area_m2 = area / static_cast<double>(face_samples.size());
+      bins[grid.keyOf(sample.point.x(), sample.point.y(), sample.point.z())].push_back(sample);
+    }
   }
   return bins;
 }
@@ -1133,6 +1155,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
         scan, grid, std::min(grid.size_m / 4.0, std::max(0.05, 2.0 * config_.change_tolerance)));
     report.validate_ms += clock.lapMs();
 
+    std::vector<int8_t> vertex_news;  // see the news test below
     const CGAL::Bbox_3 box = PMP::bbox(scan);
     for (int32_t x = grid.index(box.xmin()); x <= grid.index(box.xmax()); ++x) {
       for (int32_t y = grid.index(box.ymin()); y <= grid.index(box.ymax()); ++y) {
@@ -1154,9 +1177,20 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
             const BlockIndex& index = indexOf(key);
             bool extends = false;
             if (in_block != samples.end()) {
+              // A scan vertex is sampled at every face around it (~6): tested once per kind of
+              // face (observed or not), by vertex. -1: not yet.
+              vertex_news.assign(2 * scan.num_vertices(), -1);  // removed ones included
               double new_area = 0.0;
               for (const auto& sample : in_block->second) {
-                if (index.isNews(sample, config_.change_tolerance)) new_area += sample.area_m2;
+                bool news;
+                if (sample.vertex >= 0) {
+                  int8_t& known = vertex_news[2 * sample.vertex + (sample.observed ? 1 : 0)];
+                  if (known < 0) known = index.isNews(sample, config_.change_tolerance) ? 1 : 0;
+                  news = known == 1;
+                } else {
+                  news = index.isNews(sample, config_.change_tolerance);
+                }
+                if (news) new_area += sample.area_m2;
                 if (new_area >= config_.min_change_area) {
                   extends = true;
                   break;
