@@ -959,38 +959,35 @@ std::map<BlockKey, std::vector<SurfaceSample>> surfaceSamples(const SurfaceMesh&
     const bool observed = faceTypeOf(scan, f) == FaceType::kObstacle;
     // Corners from the longest edge (p, q) round to r.
     std::array<Vertex, 3> corner;
-    int k = 0;
-    for (Vertex v : CGAL::vertices_around_face(scan.halfedge(f), scan)) corner[k++] = v;
+    int filled = 0;
+    for (Vertex v : CGAL::vertices_around_face(scan.halfedge(f), scan)) corner[filled++] = v;
     double longest = -1.0;
+    int longest_from = 0;
     for (int i = 0; i < 3; ++i) {
-      const double length =
+      const double squared =
           CGAL::squared_distance(scan.point(corner[i]), scan.point(corner[(i + 1) % 3]));
-      if (length > longest) {
-        longest = length;
-        k = i;
+      if (squared > longest) {
+        longest = squared;
+        longest_from = i;
       }
     }
-    std::rotate(corner.begin(), corner.begin() + k, corner.end());
+    std::rotate(corner.begin(), corner.begin() + longest_from, corner.end());
     const Kernel::Point_3 &p = scan.point(corner[0]), &q = scan.point(corner[1]),
                           &r = scan.point(corner[2]);
     const double area = std::sqrt(CGAL::squared_area(p, q, r));
     const double length = std::sqrt(longest), height = length > 0.0 ? 2.0 * area / length : 0.0;
     face_samples.clear();
-    auto add = [&](const Kernel::Point_3& point, Vertex vertex) {
-      face_samples.push_back(SurfaceSample{
-          point, 0.0, observed, vertex == Vertex() ? -1 : static_cast<int32_t>(vertex.idx())});
+    auto add = [&](const Kernel::Point_3& point, int32_t vertex) {
+      face_samples.push_back(SurfaceSample{point, 0.0, observed, vertex});
     };
-    add(p, corner[0]);
-    add(q, corner[1]);
-    add(r, corner[2]);
+    for (Vertex v : corner) add(scan.point(v), static_cast<int32_t>(v.idx()));
     // The centres of cells about `spacing` wide along strips parallel to (p, q).
     const int strips = std::max(1, static_cast<int>(std::ceil(height / spacing)));
     for (int strip = 0; strip < strips; ++strip) {
       const double t = (strip + 0.5) / strips;
       const Kernel::Point_3 from = p + t * (r - p), to = q + t * (r - q);
       const int cells = std::max(1, static_cast<int>(std::ceil((1.0 - t) * length / spacing)));
-      for (int cell = 0; cell < cells; ++cell)
-        add(from + ((cell + 0.5) / cells) * (to - from), Vertex());
+      for (int cell = 0; cell < cells; ++cell) add(from + ((cell + 0.5) / cells) * (to - from), -1);
     }
     for (SurfaceSample& sample : face_samples) {
       sample.area_m2 = area / static_cast<double>(face_samples.size());
