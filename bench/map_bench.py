@@ -241,6 +241,7 @@ def main():
     per_key_whole = [f["union_ms"] + f["simplify_ms"] + f["validate_ms"] + f["other_ms"] for f in keyframes]
     every = [f for f in (json.loads(line) for line in open(every_stats_path)) if "map_faces" in f]
     every_ms = [f["union_ms"] + f["simplify_ms"] for f in every]
+    every_whole_ms = [f["union_ms"] + f["simplify_ms"] + f["validate_ms"] + f["other_ms"] for f in every]
     faces_at = lambda n: ours[min(n, len(ours)) - 1]["map_faces"]
     peer_plain = [r for r in peer if not r["simplify"]]
     peer_simpl = [r for r in peer if r["simplify"]]
@@ -268,6 +269,7 @@ def main():
             "unions": sum(1 for f in every if f["keyframe"]),
             "failed_unions": sum(1 for f in every if not f["union_status"].startswith("ok")),
             "median_ms_per_frame": med(every_ms),
+            "median_ms_per_frame_whole_integrate": med(every_whole_ms),
             "median_ms_frames_20_50": med(every_ms[20:50]),
             "median_ms_frames_150_200": med(every_ms[150:200]),
             "map_faces_after_20": every[min(20, len(every)) - 1]["map_faces"] if every else 0,
@@ -329,11 +331,12 @@ def main():
              "",
              "every frame a view (--keyframe-distance 0 --keyframe-angle 0): %d frames, %d unioned, %d failed; "
              "union + simplification per frame: median %.0f ms, frames 20-50 %.0f ms, 150-200 %.0f ms (%.2fx); "
-             "map faces after 20 frames %d, at the end %d (%.2fx)" % (
+             "all of integrate() per frame: median %.0f ms; map faces after 20 frames %d, at the end %d (%.2fx)" % (
                  result["every_frame"]["frames"], result["every_frame"]["unions"],
                  result["every_frame"]["failed_unions"], result["every_frame"]["median_ms_per_frame"],
                  result["every_frame"]["median_ms_frames_20_50"], result["every_frame"]["median_ms_frames_150_200"],
-                 result["every_frame"]["late_over_early"], result["every_frame"]["map_faces_after_20"],
+                 result["every_frame"]["late_over_early"], result["every_frame"]["median_ms_per_frame_whole_integrate"],
+                 result["every_frame"]["map_faces_after_20"],
                  result["every_frame"]["map_faces_final"],
                  result["every_frame"]["map_faces_final"] / max(1, result["every_frame"]["map_faces_after_20"])),
              "",

@@ -101,11 +101,11 @@ class MapperPipelineTest(unittest.TestCase):
                                or s.unsimplified_faces)], [])
         # The news rule (keyframe_news_fraction 0.05): a frame tested for news and not taken saw less
         # than 5% of its points outside the map, and some frames were taken for their news alone.
-        news = [s.news_fraction for s in stats if s.news_fraction >= 0.0]
-        self.assertTrue(all(0.0 <= n <= 1.0 for n in news), news)
+        # -1: not tested.
+        self.assertEqual([s.news_fraction for s in stats
+                          if not (s.news_fraction == -1.0 or 0.0 <= s.news_fraction <= 1.0)], [])
         self.assertEqual([s.news_fraction for s in stats if s.news_fraction >= 0.05 and not s.keyframe], [])
         self.assertGreater(sum(1 for s in stats if s.keyframe and s.news_fraction >= 0.05), 0)
-        self.assertTrue(all(s.news_fraction == -1.0 or s.news_fraction >= 0.0 for s in stats))
         # The keyframes' unions cut the map (the first keyframe only fills empty blocks).
         self.assertGreater(sum(s.intersection_vertices for s in stats), 0)
         for s in stats:
