@@ -34,10 +34,13 @@ include_directories(include)
 
 # ---- ROS-free core: Eigen, CGAL, libpng; never ROS ------------------------------------------------
 add_library(${PROJECT_NAME}_core
+  src/core/atomic_file.cpp
   src/core/block_simplification.cpp
   src/core/box_clipping.cpp
   src/core/contribution.cpp
+  src/core/deadline.cpp
   src/core/depth_image.cpp
+  src/core/depth_png.cpp
   src/core/depth_refit.cpp
   src/core/edge_flipping.cpp
   src/core/flat_block_coarsening.cpp
@@ -51,6 +54,7 @@ add_library(${PROJECT_NAME}_core
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
   src/core/path_planner.cpp
+  src/core/pcd_io.cpp
   src/core/pinhole_intrinsics.cpp
   src/core/ply_io.cpp
   src/core/polyhedron.cpp
@@ -62,6 +66,7 @@ add_library(${PROJECT_NAME}_core
   src/core/triangle_crossing.cpp
   src/core/tum_dataset.cpp
   src/core/typed_surface_mesh.cpp
+  src/core/value_check.cpp
   src/core/vertex_welding.cpp
   src/core/world_map.cpp
 )
@@ -151,14 +156,34 @@ if(CATKIN_ENABLE_TESTING)
     PE_BUILD_MAP="$<TARGET_FILE:build_map>")
   add_dependencies(test_core scan_to_polyhedron plan_path build_map)
 
+  # Fuzz tests of the readers and the pipeline's inputs (bounded: a minute or two); the binary
+  # counts its heap (heap_meter.cpp replaces operator new).
+  catkin_add_gtest(test_fuzz
+    test/core/test_main.cpp
+    test/core/test_fuzz_inputs.cpp
+    test/common/heap_meter.cpp
+  )
+  target_link_libraries(test_fuzz ${PROJECT_NAME}_core)
+  target_compile_definitions(test_fuzz PRIVATE
+    PE_TUM_DIR="${PE_TUM_DIR}"
+    PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
+    PE_BUILD_MAP="$<TARGET_FILE:build_map>")
+  add_dependencies(test_fuzz scan_to_polyhedron build_map)
+
   # ROS: the pipeline on the shipped frames (tum_to_bag, lockstep playback) and bad input; the
   # launch files.
   find_package(rostest REQUIRED)
   find_package(roslaunch REQUIRED)
   add_rostest(test/ros/mapper_pipeline.test ARGS tum_folder:=${PE_TUM_DIR}
     DEPENDENCIES ${PROJECT_NAME}_nodelets)
+  add_rostest(test/ros/fuzz_inputs.test ARGS tum_folder:=${PE_TUM_DIR}
+    DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
   add_rostest(test/ros/rviz_screenshot.test ARGS tum_folder:=${PE_TUM_DIR}
     DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
+  # pytest: the Python readers of TUM folders and bags, tum_to_bag's all-or-nothing output.
+  catkin_run_tests_target(pytest python pytest-python.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml"
+    DEPENDENCIES ${PROJECT_NAME}_generate_messages_py)
   roslaunch_add_file_check(launch/mapper.launch)
   roslaunch_add_file_check(launch/kinect.launch)
   roslaunch_add_file_check(launch/tum_bag.launch bag:=none.bag)

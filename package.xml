@@ -30,11 +30,11 @@
   <depend>tf2_ros</depend>
   <depend>visualization_msgs</depend>
 
-  <exec_depend>depth_image_proc</exec_depend>
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
 
+  <test_depend>depth_image_proc</test_depend>
   <test_depend>roslaunch</test_depend>
   <test_depend>rostest</test_depend>
   <test_depend>rosunit</test_depend>

@@ -29,6 +29,7 @@
 #include <vector>
 
 #include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/surface_distance.h"

@@ -10,6 +10,7 @@ method: 3                     # contribution value: 0 LSQ, 1 centroid, 2 plane d
 target_faces: 1294            # reduce each frame's grid mesh to this many faces
 # limit: 0.01                 # metres: stop at this contribution instead (alone: no face target)
 min_depth: 0.05               # metres: nearer depths count as missing
+max_depth: 20.0               # metres: farther depths count as missing
 fill_holes: 64                # fill missing-data components of at most this many pixels
 bound_enclosed_missing: false # true: missing data inside the frame at the depth around it
 bound_missing_within: 32      # pixels: missing data this near measurements at the depth there
@@ -40,6 +41,8 @@ keyframe_distance: 0.1        # metres: a scan is unioned only this far ...
 keyframe_angle: 10.0          # degrees: ... or this much turned from every earlier view
 keyframe_news_fraction: 0.05  # ... or when this share of its depth points lies outside the map (0: pose rule alone)
 union_retries: 5              # retries of a failed union with a perturbed scan
+max_coordinate: 10000.0       # metres: scans and poses farther from the world origin are refused
+integration_timeout: 10.0     # seconds: a frame's integration running longer is abandoned (0: no limit)
 
 # Planner (thesis -t)
 use_tetra_planner: true       # plan from the camera to the nearest reachable frontier each frame
@@ -52,6 +55,7 @@ sample_spacing: 0.3           # metres: grid of extra points in free space
 shortcut: true                # line-of-sight shortcutting of the path
 
 # ROS
+input: depth                  # depth: sensor_msgs/Image on `depth`; points: an organized cloud on `points`
 world_frame: world            # the map's frame (a leading '/' is dropped)
 tf_timeout: 1.0               # seconds
 load_map: ""                  # a saved map (PLY) to start from

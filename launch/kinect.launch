@@ -1,5 +1,5 @@
 <!-- The mapping pipeline on a live Kinect / Xtion (openni2_launch or freenect_launch topics and
-     frames: /camera/depth/image_rect or image_raw, camera_depth_optical_frame). The driver is
+     frames: /camera/depth/image_raw, 16UC1 millimetres, in camera_depth_optical_frame). The driver is
      started only with driver:=openni2 or driver:=freenect (neither is packaged in Debian; install
      it from source first). The TF from world_frame to the camera must come from a localization
      (or a static transform for a fixed camera). -->

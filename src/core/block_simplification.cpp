@@ -10,6 +10,7 @@
 
 #include <CGAL/Polygon_mesh_processing/measure.h>
 
+#include "polyhedral_exploration/core/deadline.h"
 #include "polyhedral_exploration/core/triangle_crossing.h"
 #include "polyhedral_exploration/core/vertex_quadric.h"
 
@@ -269,6 +270,7 @@ struct KeepFacesSound {
   template <class Profile>
   boost::optional<typename Profile::Point> operator()(
       const Profile& profile, boost::optional<typename Profile::Point> placement) const {
+    checkDeadline();  // runs for every collapse considered
     // The checks run on double coordinates (exact predicates of Kernel): with exact constructions
     // they judge the rounded mesh, which is the one that must stay valid.
     using K = Kernel;

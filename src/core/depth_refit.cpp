@@ -9,6 +9,8 @@
 #include <Eigen/Sparse>
 #include <Eigen/SparseCholesky>
 
+#include "polyhedral_exploration/core/value_check.h"
+
 namespace polyhedral_exploration {
 namespace {
 
@@ -23,10 +25,9 @@ double incidenceCos(const Eigen::Vector3d& a, const Eigen::Vector3d& b, const Ei
 }  // namespace
 
 void DepthRefitConfig::validate() const {
-  if (!(anchor_weight > 0.0)) throw std::invalid_argument("anchor_weight must be > 0");
-  if (!(max_relative_change > 0.0)) throw std::invalid_argument("max_relative_change must be > 0");
-  if (!(min_incidence_cos > 0.0 && min_incidence_cos <= 1.0))
-    throw std::invalid_argument("min_incidence_cos must be in (0, 1]");
+  requireInRange("anchor_weight", anchor_weight, aboveRange(0.0, 1e6));
+  requireInRange("max_relative_change", max_relative_change, aboveRange(0.0, 10.0));
+  requireInRange("min_incidence_cos", min_incidence_cos, aboveRange(0.0, 1.0));
 }
 
 DepthRefitReport refitDepths(GridMesh* mesh, const DepthRefitConfig& config) {

@@ -10,6 +10,8 @@
 
 #include <Eigen/Geometry>
 
+#include "polyhedral_exploration/core/value_check.h"
+
 namespace polyhedral_exploration {
 namespace {
 
@@ -68,7 +70,7 @@ double planeMisfit(const GridMesh& mesh, int a, int b, int c) {
 }  // namespace
 
 void EdgeFlipConfig::validate() const {
-  if (max_flips_per_face < 0) throw std::invalid_argument("max_flips_per_face must be >= 0");
+  requireInRange("max_flips_per_face", max_flips_per_face, closedRange(0, 1000));
 }
 
 EdgeFlipReport flipEdgesToFitSurface(GridMesh* mesh, const EdgeFlipConfig& config) {

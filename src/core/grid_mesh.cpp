@@ -7,6 +7,8 @@
 
 #include <Eigen/Geometry>
 
+#include "polyhedral_exploration/core/value_check.h"
+
 namespace polyhedral_exploration {
 namespace {
 
@@ -21,10 +23,8 @@ constexpr int kPrevious[3] = {2, 0, 1};
 }  // namespace
 
 void GridTypingConfig::validate() const {
-  if (!(occlusion_angle > 0.0 && occlusion_angle <= 90.0)) {
-    throw std::invalid_argument("occlusion_angle must be in (0, 90] degrees");
-  }
-  if (occlusion_min_faces < 1) throw std::invalid_argument("occlusion_min_faces must be >= 1");
+  requireInRange("occlusion_angle", occlusion_angle, aboveRange(0.0, 90.0), "deg");
+  requireInRange("occlusion_min_faces", occlusion_min_faces, closedRange(1, 1 << 24));
 }
 
 GridMesh GridMesh::triangulate(ScanGrid&& grid, const GridTypingConfig& config) {

@@ -143,9 +143,27 @@ WorldMap loadMap(const std::string& path, WorldMapConfig config) {
   } catch (const std::invalid_argument& error) {
     throw std::runtime_error(path + ": " + error.what());
   }
+  for (size_t k = 0; k < keyframes.size(); ++k) {
+    try {
+      requirePoseWithin("keyframe " + std::to_string(k), keyframes[k], config.max_coordinate);
+    } catch (const std::invalid_argument& error) {
+      throw std::runtime_error(path + ": " + error.what());
+    }
+  }
   // Every block inside its cube of that grid (else unions would cut scans to the wrong cubes);
   // checked on the vertex lists, before the blocks are built and checked as solids.
   const BlockGrid grid{config.block_size, config.block_grid_shift};
+  const double key_bound = config.max_coordinate / config.block_size + 1.0;
+  for (const auto& entry : lists) {
+    const BlockKey& key = entry.first;
+    for (int32_t index : {key.x, key.y, key.z}) {
+      if (std::abs(static_cast<double>(index)) > key_bound) {
+        throw std::runtime_error(path + ": block " + entry.first.text() +
+                                 " lies beyond max_coordinate (" +
+                                 std::to_string(config.max_coordinate) + " m)");
+      }
+    }
+  }
   const double slack = 1e-9 * std::max(1.0, config.block_size);
   for (const auto& entry : lists) {
     const Kernel::Iso_cuboid_3 cube = grid.cubeOf(entry.first);

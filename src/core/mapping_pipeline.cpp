@@ -5,6 +5,9 @@
 #include <utility>
 #include <vector>
 
+#include "polyhedral_exploration/core/deadline.h"
+#include "polyhedral_exploration/core/rigid_pose.h"
+
 namespace polyhedral_exploration {
 namespace {
 
@@ -53,8 +56,10 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
                                             const Eigen::Isometry3d& T_world_camera,
                                             Polyhedron* scan_world) {
   FrameReport report;
-  if (!T_world_camera.matrix().allFinite()) {
-    report.status = "the camera pose is not finite";
+  try {
+    requirePoseWithin("the camera pose", T_world_camera, map_.config().max_coordinate);
+  } catch (const std::invalid_argument& error) {
+    report.status = error.what();
     return report;
   }
   std::string known_view;
@@ -69,6 +74,16 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
     return report;
   }
   const DepthImage& image = depth();
+  if (image.width < 2 || image.height < 2 || image.width > kMaxDepthImageSide ||
+      image.height > kMaxDepthImageSide ||
+      image.depth_m.size() != static_cast<size_t>(image.width) * image.height) {
+    report.status = "the depth image is empty or inconsistent (" + std::to_string(image.width) +
+                    "x" + std::to_string(image.height) + ", " +
+                    std::to_string(image.depth_m.size()) + " values)";
+    return report;
+  }
+  // The news test, the scan and the union together: integrate() keeps its own budget too.
+  const ScopedDeadline deadline(map_config.integration_timeout, "integration_timeout");
   try {
     if (test_news) {
       // Beyond the far frontier (pulled in by far_frontier_erosion) no scan puts a surface: such
@@ -98,6 +113,11 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
     report.ok = report.integration.ok;
     report.status = report.integration.status;
     if (scan_world) *scan_world = scan.polyhedron;
+  } catch (const DeadlineExceeded& timeout) {
+    report.status = timeout.what();
+    report.integration.timed_out = true;
+  } catch (const std::bad_alloc&) {
+    report.status = "out of memory while scanning the frame";
   } catch (const std::exception& error) {  // bad frame: unusable depth, intrinsics, ...
     report.status = std::string("scan failed: ") + error.what();
   }

@@ -13,30 +13,24 @@
 #include "polyhedral_exploration/core/hole_triangulation.h"
 #include "polyhedral_exploration/core/indexed_min_heap.h"
 #include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/core/vertex_quadric.h"
 
 namespace polyhedral_exploration {
 
 void ReductionConfig::validate() const {
   if (method < 0 || method > 3) {
-    throw std::invalid_argument("method must be 0 (LSQ), 1 (centroid), 2 (plane) or 3 (quadric)");
+    throw std::invalid_argument("method is " + std::to_string(method) +
+                                "; allowed: 0 (LSQ), 1 (centroid), 2 (plane) or 3 (quadric)");
   }
   if (std::isnan(limit) || limit < 0.0) {
     throw std::invalid_argument("limit must be >= 0 metres (infinity for none)");
   }
-  if (target_faces < 0) throw std::invalid_argument("target_faces must be >= 0");
-  if (!(type_change_cost >= 0.0 && type_change_cost <= 1.0)) {
-    throw std::invalid_argument("type_change_cost must be in [0, 1] metres per face sample");
-  }
-  if (!(far_frontier_weight >= 0.0 && far_frontier_weight <= 1.0)) {
-    throw std::invalid_argument("far_frontier_weight must be in [0, 1]");
-  }
-  if (!(flat_block_tolerance >= 0.0 && flat_block_tolerance <= 1.0)) {
-    throw std::invalid_argument("flat_block_tolerance must be in [0, 1] metres");
-  }
-  if (!(max_type_change >= 0.0 && max_type_change <= 1.0)) {
-    throw std::invalid_argument("max_type_change must be in [0, 1]");
-  }
+  requireInRange("target_faces", target_faces, closedRange(0, 1e8));
+  requireInRange("type_change_cost", type_change_cost, closedRange(0.0, 1.0), "m");
+  requireInRange("far_frontier_weight", far_frontier_weight, closedRange(0.0, 1.0));
+  requireInRange("flat_block_tolerance", flat_block_tolerance, closedRange(0.0, 1.0), "m");
+  requireInRange("max_type_change", max_type_change, closedRange(0.0, 1.0));
   // 0, or wide enough that the 4096 bands reach far beyond any contribution value.
   if (!(value_band == 0.0 || (value_band >= 0.01 && value_band <= 10.0))) {
     throw std::invalid_argument("value_band must be 0 (exact order) or in [0.01, 10]");

@@ -19,6 +19,7 @@
 #include <utility>
 
 #include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/core/value_check.h"
 
 namespace polyhedral_exploration {
 
@@ -81,21 +82,12 @@ double pathLength(const std::vector<Eigen::Vector3d>& path) {
 }  // namespace
 
 void PlannerConfig::validate() const {
-  auto require = [](bool ok, const char* message) {
-    if (!ok) throw std::invalid_argument(message);
-  };
-  require(robot_radius >= 0.0 && std::isfinite(robot_radius),
-          "robot_radius must be a finite number of metres >= 0");
-  require(min_frontier_area >= 0.0 && std::isfinite(min_frontier_area),
-          "min_frontier_area must be >= 0 square metres");
-  require(min_goal_distance >= 0.0 && std::isfinite(min_goal_distance),
-          "min_goal_distance must be >= 0 metres");
-  require(blacklist_radius >= 0.0 && std::isfinite(blacklist_radius),
-          "blacklist_radius must be >= 0 metres");
-  require(frontier_offset > 0.0 && frontier_offset < 1.0,
-          "frontier_offset must be in (0, 1) metres");
-  require(sample_spacing >= 0.05 && std::isfinite(sample_spacing),
-          "sample_spacing must be >= 0.05 metres");
+  requireInRange("robot_radius", robot_radius, closedRange(0.0, 5.0), "m");
+  requireInRange("min_frontier_area", min_frontier_area, closedRange(0.0, 100.0), "m^2");
+  requireInRange("min_goal_distance", min_goal_distance, closedRange(0.0, 1000.0), "m");
+  requireInRange("blacklist_radius", blacklist_radius, closedRange(0.0, 100.0), "m");
+  requireInRange("frontier_offset", frontier_offset, Range{0.0, 1.0, true, true}, "m");
+  requireInRange("sample_spacing", sample_spacing, closedRange(0.05, 10.0), "m");
 }
 
 PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : config_(config) {
@@ -161,6 +153,21 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
   // triangulation's worst case: eight cospherical points per cell send every predicate to exact
   // arithmetic).
   const double h = config_.sample_spacing;
+  double grid_points = 0.0;  // bounded before any is tested: hostile settings must not hang
+  for (const auto& entry : map.blocks()) {
+    const CGAL::Bbox_3 box = PMP::bbox(entry.second);
+    grid_points += std::ceil((box.xmax() - box.xmin()) / h + 1) *
+                   std::ceil((box.ymax() - box.ymin()) / h + 1) *
+                   std::ceil((box.zmax() - box.zmin()) / h + 1);
+  }
+  if (grid_points > kMaxGridPoints) {
+    char text[200];
+    std::snprintf(text, sizeof(text),
+                  "the free-space grid would take %.3g points (sample_spacing %g m over %zu "
+                  "blocks); at most %.0f: a larger sample_spacing",
+                  grid_points, h, map.blocks().size(), kMaxGridPoints);
+    throw std::runtime_error(text);
+  }
   for (const auto& entry : map.blocks()) {
     const CGAL::Bbox_3 box = PMP::bbox(entry.second);
     const auto first = [h](double lo) { return static_cast<int64_t>(std::floor(lo / h)); };

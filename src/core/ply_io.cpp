@@ -1,17 +1,25 @@
 #include "polyhedral_exploration/core/ply_io.h"
 
-#include <unistd.h>
-
+#include <algorithm>
 #include <cerrno>
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <cstring>
 #include <fstream>
+#include <limits>
 #include <sstream>
 #include <stdexcept>
 #include <vector>
 
+#include "polyhedral_exploration/core/atomic_file.h"
+#include "polyhedral_exploration/core/value_check.h"
+
 namespace polyhedral_exploration {
 namespace {
+
+constexpr int64_t kMaxPlyElements = 1'000'000'000;
+constexpr double kMaxPlyListLength = 1 << 16;
 
 std::runtime_error plyError(const std::string& path, const std::string& reason) {
   return std::runtime_error(path + ": " + reason);
@@ -71,8 +79,12 @@ class ValueReader {
 
   double read(Scalar type) {
     if (ascii_) {
-      double value;
-      if (!(in_ >> value)) throw std::runtime_error("ascii data ends early or is not a number");
+      in_ >> token_;
+      char* end = nullptr;
+      const double value = std::strtod(token_.c_str(), &end);
+      if (!in_ || end == token_.c_str() || *end != '\0') {
+        throw std::runtime_error("ascii data ends early or is not a number");
+      }
       return value;
     }
     unsigned char bytes[8];
@@ -123,6 +135,7 @@ class ValueReader {
  private:
   std::istream& in_;
   bool ascii_;
+  std::string token_;
 };
 
 template <class T>
@@ -158,11 +171,19 @@ void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron, P
     if (entry.second.size() != polyhedron.faces.size())
       throw plyError(path, "face property size mismatch");
   }
+  const double largest = extra.double_precision ? std::numeric_limits<double>::max()
+                                                : std::numeric_limits<float>::max();
+  for (size_t i = 0; i < polyhedron.vertices.size(); ++i) {
+    if (!(polyhedron.vertices[i].cwiseAbs().maxCoeff() <= largest)) {
+      throw plyError(path, "vertex " + std::to_string(i) + " is not finite (as " +
+                               (extra.double_precision ? "double" : "float") +
+                               "); nothing written");
+    }
+  }
   const char* coordinate = extra.double_precision ? "double" : "float";
-  const std::string temporary = path + ".tmp." + std::to_string(::getpid());
+  AtomicFile file(path);
   {
-    std::ofstream out(temporary, std::ios::binary);
-    if (!out) throw plyError(path, std::string("cannot write: ") + std::strerror(errno));
+    std::ostream& out = file.stream();
     const bool ascii = encoding == PlyEncoding::kAscii;
     out << "ply\nformat " << (ascii ? "ascii" : "binary_little_endian") << " 1.0\n"
         << "comment polyhedral_exploration typed polyhedron\n"
@@ -216,29 +237,25 @@ void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron, P
         for (const auto& entry : extra.face_ints) put(out, entry.second[f]);
       }
     }
-    out.flush();
-    if (!out) {
-      std::remove(temporary.c_str());
-      throw plyError(path, "write failed (disk full?)");
-    }
   }
-  if (std::rename(temporary.c_str(), path.c_str()) != 0) {
-    const std::string reason = std::strerror(errno);
-    std::remove(temporary.c_str());
-    throw plyError(path, "cannot replace: " + reason);
-  }
+  file.commit();
 }
 
 Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras* extras) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw plyError(path, std::strerror(errno));
+  in.seekg(0, std::ios::end);
+  const std::streamoff file_bytes = in.tellg();
+  in.seekg(0);
   std::string line;
   if (!std::getline(in, line) || line.substr(0, 3) != "ply") throw plyError(path, "not a PLY file");
   bool ascii = false;
   std::vector<Element> elements;
   std::vector<std::string> comments;
+  constexpr std::streamoff kMaxHeaderBytes = 1 << 20;
   while (true) {
     if (!std::getline(in, line)) throw plyError(path, "PLY header has no end_header");
+    if (in.tellg() > kMaxHeaderBytes) throw plyError(path, "PLY header longer than 1 MB");
     if (!line.empty() && line.back() == '\r') line.pop_back();
     std::istringstream words(line);
     std::string key;
@@ -253,7 +270,14 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras
       }
     } else if (key == "element") {
       Element element;
-      words >> element.name >> element.count;
+      std::string count;
+      words >> element.name >> count;
+      try {
+        element.count = static_cast<size_t>(
+            parseInteger("PLY element '" + element.name + "' count", count, 0, kMaxPlyElements));
+      } catch (const std::invalid_argument& error) {
+        throw plyError(path, error.what());
+      }
       elements.push_back(element);
     } else if (key == "property") {
       if (elements.empty()) throw plyError(path, "PLY property before any element");
@@ -279,6 +303,23 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras
     } else if (key == "end_header") {
       break;
     }
+  }
+  // What the header promises must fit in the bytes after it: each value takes at least its size
+  // (binary) or a character and a separator (ascii). Checked before anything is allocated.
+  const std::streamoff data_bytes = file_bytes - in.tellg();
+  uint64_t least_bytes = 0;
+  for (const Element& element : elements) {
+    uint64_t per_item = 0;
+    for (const Property& property : element.properties) {
+      per_item += ascii ? 2 : scalarSize(property.is_list ? property.count_type : property.type);
+    }
+    least_bytes += checkedProduct("PLY element '" + element.name + "' size", element.count,
+                                  per_item, uint64_t{1} << 50);
+  }
+  if (data_bytes < 0 || least_bytes > static_cast<uint64_t>(data_bytes)) {
+    throw plyError(path, "the header's elements need at least " + std::to_string(least_bytes) +
+                             " bytes of data; the file holds " +
+                             std::to_string(std::max<std::streamoff>(data_bytes, 0)));
   }
   Polyhedron polyhedron;
   bool types_seen = false;
@@ -324,19 +365,38 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras
         for (size_t p = 0; p < element.properties.size(); ++p) {
           const Property& property = element.properties[p];
           if (property.is_list) {
-            const int count = static_cast<int>(reader.read(property.count_type));
+            const double count = reader.read(property.count_type);
             if (static_cast<int>(p) == indices && count != 3) {
               throw std::runtime_error("face " + std::to_string(i) + " is not a triangle");
             }
-            for (int c = 0; c < count; ++c) {
+            if (!(count >= 0 && count <= kMaxPlyListLength)) {
+              throw std::runtime_error(element.name + " " + std::to_string(i) + " has a list of " +
+                                       std::to_string(count) + " values");
+            }
+            for (int c = 0; c < static_cast<int>(count); ++c) {
               const double value = reader.read(property.type);
-              if (static_cast<int>(p) == indices) face[c] = static_cast<int>(value);
+              if (static_cast<int>(p) != indices) continue;
+              if (!(value >= 0 && value < 2147483647.0 && value == std::floor(value))) {
+                throw std::runtime_error("face " + std::to_string(i) + " has a vertex index " +
+                                         std::to_string(value));
+              }
+              face[c] = static_cast<int>(value);
             }
             continue;
           }
           const double value = reader.read(property.type);
-          if (extra_of[p] >= 0)
+          if (!std::isfinite(value)) {
+            throw std::runtime_error(element.name + " " + std::to_string(i) + " has a non-finite " +
+                                     property.name);
+          }
+          if (extra_of[p] >= 0) {
+            if (!(std::abs(value) < 2147483647.0)) {
+              throw std::runtime_error(element.name + " " + std::to_string(i) + " has " +
+                                       property.name + " " + std::to_string(value) +
+                                       ", beyond 32-bit integers");
+            }
             (*extra_list)[extra_of[p]].second.push_back(static_cast<int32_t>(value));
+          }
           if (static_cast<int>(p) == x) point.x() = value;
           if (static_cast<int>(p) == y) point.y() = value;
           if (static_cast<int>(p) == z) point.z() = value;

@@ -26,6 +26,31 @@ Eigen::Isometry3d poseFromTranslationQuaternion(double tx, double ty, double tz,
   return pose;
 }
 
+void requirePoseWithin(const std::string& what, const Eigen::Isometry3d& pose,
+                       double max_coordinate_m) {
+  if (!pose.matrix().allFinite()) throw std::invalid_argument(what + " is not finite");
+  const Eigen::Matrix3d R = pose.linear();
+  const double off_orthonormal = (R.transpose() * R - Eigen::Matrix3d::Identity()).norm();
+  if (!(off_orthonormal < 1e-6) || !(R.determinant() > 0.0)) {
+    std::ostringstream message;
+    message << what << " has no rotation: its 3x3 part is " << off_orthonormal
+            << " from orthonormal (allowed: 1e-06), determinant " << R.determinant();
+    throw std::invalid_argument(message.str());
+  }
+  if (std::abs(pose.matrix()(3, 0)) + std::abs(pose.matrix()(3, 1)) +
+          std::abs(pose.matrix()(3, 2)) + std::abs(pose.matrix()(3, 3) - 1.0) !=
+      0.0) {
+    throw std::invalid_argument(what + " is not a rigid transform (its last row is not 0 0 0 1)");
+  }
+  const Eigen::Vector3d t = pose.translation();
+  if (t.cwiseAbs().maxCoeff() > max_coordinate_m) {
+    std::ostringstream message;
+    message << what << " lies at (" << t.x() << ", " << t.y() << ", " << t.z()
+            << ") m; allowed: within " << max_coordinate_m << " m of the origin (max_coordinate)";
+    throw std::invalid_argument(message.str());
+  }
+}
+
 Eigen::Isometry3d parsePose(const std::string& text) {
   std::string cleaned = text;
   for (char& c : cleaned) {

@@ -2,25 +2,25 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <stdexcept>
 #include <string>
 #include <utility>
 
+#include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/value_check.h"
+
 namespace polyhedral_exploration {
 
 void ScanPreparationConfig::validate() const {
-  if (crop < 0) throw std::invalid_argument("crop must be >= 0 pixels");
-  if (!(frontier_distance > 0.0) || !std::isfinite(frontier_distance)) {
-    throw std::invalid_argument("frontier_distance must be a positive number of metres");
-  }
-  if (!(min_depth >= 0.0) || !std::isfinite(min_depth)) {
-    throw std::invalid_argument("min_depth must be >= 0 metres");
-  }
-  if (fill_holes < 0) throw std::invalid_argument("fill_holes must be >= 0 pixels");
-  if (bound_missing_within < 0) {
-    throw std::invalid_argument("bound_missing_within must be >= 0 pixels");
-  }
+  requireInRange("crop", crop, closedRange(0, kMaxDepthImageSide / 2), "px");
+  requireInRange("frontier_distance", frontier_distance, aboveRange(0.0, 100.0), "m");
+  requireInRange("max_depth", max_depth, aboveRange(0.0, 1000.0), "m");
+  requireInRange("min_depth", min_depth, Range{0.0, max_depth, false, true}, "m");
+  requireInRange("fill_holes", fill_holes, closedRange(0, 1 << 24), "px");
+  requireInRange("bound_missing_within", bound_missing_within, closedRange(0, kMaxDepthImageSide),
+                 "px");
 }
 
 namespace {
@@ -205,9 +205,10 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
                                 std::to_string(depth.height) + " frame");
   }
   const float min_depth = static_cast<float>(config.min_depth);
+  const float max_depth = static_cast<float>(config.max_depth);
   auto measured = [&](int col, int row) {
     const float z = depth.depth_m[static_cast<size_t>(row) * depth.width + col];
-    return std::isfinite(z) && z >= min_depth && z > 0.0f;
+    return std::isfinite(z) && z >= min_depth && z > 0.0f && z <= max_depth;
   };
   if (config.crop_dead_border) cutDeadBorder(measured, &left, &right, &top, &bottom);
   ScanGrid grid;
@@ -257,8 +258,11 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
     }
   }
   if (grid.valid_count == 0) {
+    char range[96];
+    std::snprintf(range, sizeof(range), " (finite, in [min_depth, max_depth] = [%g, %g] m)",
+                  config.min_depth, config.max_depth);
     throw std::invalid_argument(
-        "the frame has no valid depth pixel" +
+        "the frame has no valid depth pixel" + std::string(range) +
         std::string(config.crop > 0 || config.crop_dead_border ? " after cropping" : ""));
   }
   return grid;

@@ -2,9 +2,11 @@
 
 #include "polyhedral_exploration/core/block_simplification.h"
 #include "polyhedral_exploration/core/box_clipping.h"
+#include "polyhedral_exploration/core/deadline.h"
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/core/triangle_crossing.h"
+#include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/core/vertex_welding.h"
 
 #include <CGAL/AABB_face_graph_triangle_primitive.h>
@@ -101,6 +103,12 @@ struct TypeVisitor : PMP::Corefinement::Default_visitor<Mesh> {
     t.types[to] = s.types[from];
     t.may_coincide[to] = s.may_coincide[from];
   }
+  // The corefinement's progress callbacks: an operation past the integration's deadline is
+  // abandoned (deadline.h; the operands are copies, the map is untouched).
+  void progress_filtering_intersections(double) const { checkDeadline(); }
+  void edge_face_intersections_step() const { checkDeadline(); }
+  void triangulating_faces_step() const { checkDeadline(); }
+  void build_output_step() const { checkDeadline(); }
 };
 
 // The block's cube as a closed mesh, outward-oriented, every face a block wall.
@@ -888,35 +896,26 @@ Polyhedron erode(const Polyhedron& scan, const Eigen::Vector3d& sensor, double e
 std::string blockDefect(const SurfaceMesh& block) { return findDefect(block).reason; }
 
 void WorldMapConfig::validate() const {
-  if (!(block_size > 0.0) || !std::isfinite(block_size)) {
-    throw std::invalid_argument("block_size must be a positive number of metres");
-  }
-  if (!(block_grid_shift >= 0.0 && block_grid_shift < 1.0))
-    throw std::invalid_argument("block_grid_shift must be in [0, 1) block edges");
-  if (!(simplify_tolerance >= 0.0))
-    throw std::invalid_argument("simplify_tolerance must be >= 0 metres");
-  if (!(frontier_simplify_tolerance >= 0.0)) {
-    throw std::invalid_argument("frontier_simplify_tolerance must be >= 0 metres");
-  }
-  if (!(scan_erosion >= 0.0)) throw std::invalid_argument("scan_erosion must be >= 0 metres");
-  if (!(far_frontier_erosion >= 0.0))
-    throw std::invalid_argument("far_frontier_erosion must be >= 0 metres");
-  if (!(change_tolerance >= 0.0))
-    throw std::invalid_argument("change_tolerance must be >= 0 metres");
-  if (!(settle_depth >= 0.0)) throw std::invalid_argument("settle_depth must be >= 0 metres");
-  if (!(boundary_simplify_tolerance >= 0.0))
-    throw std::invalid_argument("boundary_simplify_tolerance must be >= 0 metres");
-  if (!(collapse_deviation_factor >= 0.0))
-    throw std::invalid_argument("collapse_deviation_factor must be >= 0");
-  if (!(min_region_area >= 0.0))
-    throw std::invalid_argument("min_region_area must be >= 0 square metres");
-  if (!(min_change_area >= 0.0)) throw std::invalid_argument("min_change_area must be >= 0 m^2");
-  if (union_retries < 0) throw std::invalid_argument("union_retries must be >= 0");
-  if (!(keyframe_distance >= 0.0) || !(keyframe_angle >= 0.0)) {
-    throw std::invalid_argument("keyframe_distance and keyframe_angle must be >= 0");
-  }
-  if (!(keyframe_news_fraction >= 0.0 && keyframe_news_fraction <= 1.0))
-    throw std::invalid_argument("keyframe_news_fraction must be in [0, 1]");
+  requireInRange("block_size", block_size, closedRange(0.5, 1000.0), "m");
+  requireInRange("block_grid_shift", block_grid_shift, Range{0.0, 1.0, false, true}, "blocks");
+  requireInRange("simplify_tolerance", simplify_tolerance, closedRange(0.0, 1.0), "m");
+  requireInRange("frontier_simplify_tolerance", frontier_simplify_tolerance, closedRange(0.0, 1.0),
+                 "m");
+  requireInRange("boundary_simplify_tolerance", boundary_simplify_tolerance, closedRange(0.0, 1.0),
+                 "m");
+  requireInRange("collapse_deviation_factor", collapse_deviation_factor, closedRange(0.0, 100.0));
+  requireInRange("scan_erosion", scan_erosion, closedRange(0.0, 1.0), "m");
+  requireInRange("far_frontier_erosion", far_frontier_erosion, closedRange(0.0, 10.0), "m");
+  requireInRange("change_tolerance", change_tolerance, closedRange(0.0, 1.0), "m");
+  requireInRange("settle_depth", settle_depth, closedRange(0.0, 1.0), "m");
+  requireInRange("min_change_area", min_change_area, closedRange(0.0, 100.0), "m^2");
+  requireInRange("min_region_area", min_region_area, closedRange(0.0, 100.0), "m^2");
+  requireInRange("keyframe_distance", keyframe_distance, closedRange(0.0, 100.0), "m");
+  requireInRange("keyframe_angle", keyframe_angle, closedRange(0.0, 180.0), "deg");
+  requireInRange("keyframe_news_fraction", keyframe_news_fraction, closedRange(0.0, 1.0));
+  requireInRange("union_retries", union_retries, closedRange(0, 10));
+  requireInRange("max_coordinate", max_coordinate, aboveRange(0.0, 1e7), "m");
+  requireInRange("integration_timeout", integration_timeout, closedRange(0.0, 3600.0), "s");
 }
 
 WorldMap::WorldMap(const WorldMapConfig& config) : config_(config) { config_.validate(); }
@@ -1051,6 +1050,7 @@ Polyhedron WorldMap::settleIntoMap(const Polyhedron& scan_world,
   std::vector<Hit> hits;
   Polyhedron settled = scan_world;
   for (size_t i = 0; i < settled.vertices.size(); ++i) {
+    checkDeadline();
     Eigen::Vector3d& v = settled.vertices[i];
     Eigen::Vector3d ray = v - sensor_world;
     const double range = ray.norm();
@@ -1094,10 +1094,13 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   IntegrationReport report;
   StageClock clock, wall;
   const Eigen::Vector3d sensor_world = T_world_sensor.translation();
-  if (!T_world_sensor.matrix().allFinite()) {
-    report.status = "the sensor pose is not finite";
+  try {
+    requirePoseWithin("the sensor pose", T_world_sensor, config_.max_coordinate);
+  } catch (const std::invalid_argument& error) {
+    report.status = error.what();
     return report;
   }
+  const ScopedDeadline deadline(config_.integration_timeout, "integration_timeout");
   std::string known_view;
   if (rule == ViewRule::kPose && !isNewView(T_world_sensor, &known_view)) {
     report.ok = true;
@@ -1112,6 +1115,14 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   try {
     for (const auto& v : scan_world.vertices) {
       if (!v.allFinite()) throw Rejected("the scan has a non-finite vertex");
+      if (v.cwiseAbs().maxCoeff() > config_.max_coordinate) {
+        char text[160];
+        std::snprintf(text, sizeof(text),
+                      "the scan has a vertex at (%g, %g, %g) m; allowed: within max_coordinate "
+                      "%g m of the origin",
+                      v.x(), v.y(), v.z(), config_.max_coordinate);
+        throw Rejected(text);
+      }
     }
     // The scan shrunk and settled into the map (where it agrees with it), as it is unioned.
     const Polyhedron settled = settleIntoMap(
@@ -1154,9 +1165,21 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
 
     std::vector<int8_t> vertex_news;  // see the news test below
     const CGAL::Bbox_3 box = PMP::bbox(scan);
+    const double spanned =
+        static_cast<double>(grid.index(box.xmax()) - grid.index(box.xmin()) + 1) *
+        (grid.index(box.ymax()) - grid.index(box.ymin()) + 1) *
+        (grid.index(box.zmax()) - grid.index(box.zmin()) + 1);
+    if (spanned > kMaxBlocksPerScan) {
+      char text[160];
+      std::snprintf(text, sizeof(text),
+                    "the scan spans %.0f blocks of %g m; at most %d (a larger block_size?)",
+                    spanned, grid.size_m, kMaxBlocksPerScan);
+      throw Rejected(text);
+    }
     for (int32_t x = grid.index(box.xmin()); x <= grid.index(box.xmax()); ++x) {
       for (int32_t y = grid.index(box.ymin()); y <= grid.index(box.ymax()); ++y) {
         for (int32_t z = grid.index(box.zmin()); z <= grid.index(box.zmax()); ++z) {
+          checkDeadline();
           const BlockKey key{x, y, z};
           const auto cube = grid.cubeOf(key);
           const auto existing = blocks_.find(key);
@@ -1179,6 +1202,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
               vertex_news.assign(2 * scan.num_vertices(), -1);  // removed ones included
               double new_area = 0.0;
               for (const auto& sample : in_block->second) {
+                checkDeadline();
                 bool news;
                 if (sample.vertex >= 0) {
                   int8_t& known = vertex_news[2 * sample.vertex + (sample.observed ? 1 : 0)];
@@ -1262,6 +1286,13 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
   } catch (const Rejected& rejection) {
     report.status = rejection.what();
     return report;
+  } catch (const DeadlineExceeded& timeout) {
+    report.status = timeout.what();
+    report.timed_out = true;
+    return report;
+  } catch (const std::bad_alloc&) {
+    report.status = "out of memory while integrating the scan";
+    return report;
   } catch (const std::exception& error) {
     report.status = std::string("unexpected failure: ") + error.what();
     return report;
@@ -1323,9 +1354,15 @@ bool WorldMap::nearKeyframe(const Eigen::Isometry3d& T_world_sensor, double shar
 
 double WorldMap::shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const {
   if (points_world.empty()) return 0.0;
+  const ScopedDeadline deadline(config_.integration_timeout, "integration_timeout");
   const BlockGrid grid = this->grid();
   size_t outside = 0;
   for (const Eigen::Vector3d& p : points_world) {
+    checkDeadline();
+    if (!p.allFinite() || p.cwiseAbs().maxCoeff() > config_.max_coordinate) {
+      ++outside;  // nowhere in the map
+      continue;
+    }
     const BlockKey key = grid.keyOf(p.x(), p.y(), p.z());
     const auto block = blocks_.find(key);
     if (block == blocks_.end()) {

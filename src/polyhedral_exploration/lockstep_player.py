@@ -5,9 +5,11 @@ the previous one arrived, so no frame is ever dropped however slow the pipeline.
 frames are published at rate x their recorded timing, and the pipeline drops what it cannot
 keep up with, as with a live camera.
 """
+import struct
 import threading
 import time
 
+import genpy
 import rosbag
 import rospy
 from sensor_msgs.msg import CameraInfo, Image
@@ -24,27 +26,66 @@ class PlaybackError(RuntimeError):
     pass
 
 
+# What reading a damaged bag can raise, inside rosbag and the messages' deserialization.
+BAG_ERRORS = (rosbag.ROSBagException, genpy.DeserializationError, genpy.SerializationError,
+              struct.error, UnicodeDecodeError, ValueError, KeyError, IndexError, TypeError,
+              OSError, EOFError, MemoryError)
+
+# The message class each topic must hold (a damaged bag's stored definition may differ from it).
+TOPIC_CLASSES = {"/tf": TFMessage, INFO_TOPIC: CameraInfo, DEPTH_TOPIC: Image, RGB_TOPIC: Image}
+
+
+def check_bag(bag_path):
+    """The number of depth frames in the bag, after checking that its index reads and that its
+    topics hold the message types of a TUM bag; PlaybackError (one line) otherwise. Needs no ROS
+    master."""
+    try:
+        with rosbag.Bag(bag_path) as bag:
+            topics = bag.get_type_and_topic_info().topics
+            for topic, expected in TOPIC_CLASSES.items():
+                if topic in topics and topics[topic].msg_type != expected._type:
+                    raise PlaybackError("%s: %s holds %s messages, not %s" % (
+                        bag_path, topic, topics[topic].msg_type, expected._type))
+            count = bag.get_message_count(topic_filters=[DEPTH_TOPIC])
+    except BAG_ERRORS as error:
+        raise PlaybackError("%s: not a readable bag (%s: %s)"
+                            % (bag_path, type(error).__name__, error)) from None
+    if count == 0:
+        raise PlaybackError("%s: no depth frames on %s" % (bag_path, DEPTH_TOPIC))
+    return count
+
+
 class LockstepPlayer(object):
+    """Plays a bag; lockstep waits, after each depth frame, for a ScanStats of that frame on every
+    topic of `stats_topic` (a name or a list of names: several mappers fed the same frames)."""
+
     def __init__(self, bag_path, stats_topic="scan_stats", rate=0.0, frame_timeout_s=120.0,
                  max_frames=0):
         self.bag_path = bag_path
         self.rate = rate
         self.frame_timeout_s = frame_timeout_s
         self.max_frames = max_frames
-        self.stats = []  # ScanStats of the frames played, in order
+        topics = [stats_topic] if isinstance(stats_topic, str) else list(stats_topic)
+        self.stats = []  # ScanStats of the frames played, in order (of the first topic)
+        self.stats_by_topic = {topic: [] for topic in topics}
+        self._waiting = set()  # topics yet to report the frame being played
         self._waiting_for = None
         self._condition = threading.Condition()
         self._tf_pub = rospy.Publisher("/tf", TFMessage, queue_size=100)
         self._info_pub = rospy.Publisher(INFO_TOPIC, CameraInfo, queue_size=5)
         self._depth_pub = rospy.Publisher(DEPTH_TOPIC, Image, queue_size=5)
         self._rgb_pub = rospy.Publisher(RGB_TOPIC, Image, queue_size=5)
-        self._stats_sub = rospy.Subscriber(stats_topic, ScanStats, self._on_stats, queue_size=100)
+        self._stats_subs = [rospy.Subscriber(topic, ScanStats, self._on_stats, topic,
+                                             queue_size=100) for topic in topics]
+        self._first_topic = topics[0]
 
-    def _on_stats(self, msg):
+    def _on_stats(self, msg, topic):
         with self._condition:
-            if self._waiting_for is not None and msg.header.stamp == self._waiting_for:
-                self.stats.append(msg)
-                self._waiting_for = None
+            if topic in self._waiting and msg.header.stamp == self._waiting_for:
+                self.stats_by_topic[topic].append(msg)
+                if topic == self._first_topic:
+                    self.stats.append(msg)
+                self._waiting.discard(topic)
                 self._condition.notify_all()
 
     def wait_for_pipeline(self, timeout_s=60.0):
@@ -53,7 +94,7 @@ class LockstepPlayer(object):
         while not rospy.is_shutdown():
             if (self._depth_pub.get_num_connections() > 0 and
                     self._info_pub.get_num_connections() > 0 and
-                    self._stats_sub.get_num_connections() > 0):
+                    all(sub.get_num_connections() > 0 for sub in self._stats_subs)):
                 time.sleep(0.5)  # let the other side's subscriptions settle
                 return
             if time.time() > deadline:
@@ -62,12 +103,21 @@ class LockstepPlayer(object):
             time.sleep(0.1)
 
     def frame_count(self):
-        with rosbag.Bag(self.bag_path) as bag:
-            count = bag.get_message_count(topic_filters=[DEPTH_TOPIC])
+        """The depth frames the bag holds (at most max_frames); PlaybackError for a bag that
+        cannot be read or holds none."""
+        count = check_bag(self.bag_path)
         return min(count, self.max_frames) if self.max_frames > 0 else count
 
     def play(self, progress=None):
-        """Plays the bag; returns the ScanStats of the frames (lockstep), or [] (rate)."""
+        """Plays the bag; returns the ScanStats of the frames (lockstep), or [] (rate). A bag
+        that turns out damaged half-way raises PlaybackError."""
+        try:
+            return self._play(progress)
+        except BAG_ERRORS as error:
+            raise PlaybackError("%s: damaged bag after %d frames (%s: %s)" % (
+                self.bag_path, len(self.stats), type(error).__name__, error)) from None
+
+    def _play(self, progress):
         played = 0
         first_bag_time = first_wall_time = None
         with rosbag.Bag(self.bag_path) as bag:
@@ -75,6 +125,11 @@ class LockstepPlayer(object):
                     topics=["/tf", INFO_TOPIC, DEPTH_TOPIC, RGB_TOPIC]):
                 if rospy.is_shutdown():
                     break
+                expected = TOPIC_CLASSES[topic]
+                if msg._type != expected._type or msg._md5sum != expected._md5sum:
+                    raise PlaybackError("%s: a message on %s is not a %s (type %s, md5sum %s): "
+                                        "a damaged bag" % (self.bag_path, topic, expected._type,
+                                                           msg._type, msg._md5sum))
                 if self.rate > 0.0:  # free-running: keep the recorded timing, scaled
                     if first_bag_time is None:
                         first_bag_time, first_wall_time = bag_time.to_sec(), time.time()
@@ -103,14 +158,17 @@ class LockstepPlayer(object):
             return
         with self._condition:
             self._waiting_for = msg.header.stamp
+            self._waiting = set(self.stats_by_topic)
             self._depth_pub.publish(msg)
             deadline = time.time() + self.frame_timeout_s
-            while self._waiting_for is not None and not rospy.is_shutdown():
+            while self._waiting and not rospy.is_shutdown():
                 remaining = deadline - time.time()
                 if remaining <= 0:
-                    raise PlaybackError("the mapper did not report frame %.6f within %.0f s"
-                                        % (msg.header.stamp.to_sec(), self.frame_timeout_s))
+                    raise PlaybackError("%s did not report frame %.6f within %.0f s"
+                                        % (" and ".join(sorted(self._waiting)),
+                                           msg.header.stamp.to_sec(), self.frame_timeout_s))
                 self._condition.wait(min(remaining, 0.5))
+            self._waiting_for = None
 
 
 def summary(stats):

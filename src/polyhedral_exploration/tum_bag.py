@@ -15,7 +15,8 @@ from PIL import Image as PilImage
 from sensor_msgs.msg import CameraInfo, Image
 from tf2_msgs.msg import TFMessage
 
-from polyhedral_exploration.tum_folder import read_tum_folder
+from polyhedral_exploration.atomic_output import atomic_path
+from polyhedral_exploration.tum_folder import MAX_POSE_OFFSET_S, read_tum_folder
 
 DEPTH_COUNTS_PER_METRE = 5000.0
 OPTICAL_FRAME = "/openni_rgb_optical_frame"
@@ -24,12 +25,31 @@ TF_CHAIN = ["/world", "/kinect", "/openni_camera", "/openni_rgb_frame", OPTICAL_
 DEFAULT_INTRINSICS = (525.0, 525.0, 319.5, 239.5)
 
 
+MAX_IMAGE_SIDE = 4096  # pixels, as the C++ readers' kMaxDepthImageSide
+
+
+def _open_image(path):
+    """A PIL image of `path`, its size checked before its pixels are decoded."""
+    try:
+        image = PilImage.open(path)
+    except (OSError, SyntaxError, ValueError, PilImage.DecompressionBombError) as error:
+        raise ValueError("%s: not a readable image (%s)" % (path, error)) from None
+    width, height = image.size
+    if not (2 <= width <= MAX_IMAGE_SIDE and 2 <= height <= MAX_IMAGE_SIDE):
+        raise ValueError("%s: %dx%d pixels; allowed: 2 to %d a side"
+                         % (path, width, height, MAX_IMAGE_SIDE))
+    return image
+
+
 def read_depth_png(path):
     """Depth in metres (float32, NaN where missing) of a 16-bit TUM depth PNG."""
-    image = PilImage.open(path)
+    image = _open_image(path)
     if image.mode not in ("I;16", "I", "I;16B"):
         raise ValueError("%s: not a 16-bit grey PNG (mode %s)" % (path, image.mode))
-    counts = np.asarray(image, dtype=np.float32)
+    try:
+        counts = np.asarray(image, dtype=np.float32)
+    except (OSError, SyntaxError, ValueError) as error:
+        raise ValueError("%s: cannot decode (%s)" % (path, error)) from None
     depth = counts / DEPTH_COUNTS_PER_METRE
     depth[counts == 0] = np.nan
     return depth
@@ -48,7 +68,10 @@ def depth_image_msg(depth, stamp, frame_id):
 
 
 def rgb_image_msg(path, stamp, frame_id):
-    rgb = np.asarray(PilImage.open(path).convert("RGB"), dtype=np.uint8)
+    try:
+        rgb = np.asarray(_open_image(path).convert("RGB"), dtype=np.uint8)
+    except (OSError, SyntaxError) as error:
+        raise ValueError("%s: cannot decode (%s)" % (path, error)) from None
     msg = Image()
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
@@ -92,21 +115,28 @@ def tf_msg(pose, stamp):
 
 
 def write_tum_bag(folder, bag_path, compression="none", max_frames=0, progress=None):
-    """Writes the bag; returns (frames written, depth frames without a pose)."""
+    """Writes the bag, all or nothing (a failure leaves no partial bag, and an old one as it was);
+    returns (frames written, depth frames without a pose)."""
     frames, without_pose = read_tum_folder(folder)
     if max_frames > 0:
         frames = frames[:max_frames]
-    with rosbag.Bag(bag_path, "w", compression=compression) as bag:
-        for i, frame in enumerate(frames):
-            stamp = rospy.Time.from_sec(frame.stamp)
-            depth = read_depth_png(frame.depth_path)
-            bag.write("/tf", tf_msg(frame.pose, stamp), stamp)
-            bag.write("/camera/depth/camera_info",
-                      camera_info_msg(depth.shape[1], depth.shape[0], stamp, OPTICAL_FRAME), stamp)
-            bag.write("/camera/depth/image", depth_image_msg(depth, stamp, OPTICAL_FRAME), stamp)
-            if frame.rgb_path:
-                bag.write("/camera/rgb/image_color",
-                          rgb_image_msg(frame.rgb_path, stamp, OPTICAL_FRAME), stamp)
-            if progress:
-                progress(i + 1, len(frames))
+    if not frames:
+        raise ValueError("%s: no depth frame has a ground-truth pose within %g s (%d without one); "
+                         "nothing written" % (folder, MAX_POSE_OFFSET_S, without_pose))
+    with atomic_path(bag_path) as temporary:
+        with rosbag.Bag(temporary, "w", compression=compression) as bag:
+            for i, frame in enumerate(frames):
+                stamp = rospy.Time.from_sec(frame.stamp)
+                depth = read_depth_png(frame.depth_path)
+                bag.write("/tf", tf_msg(frame.pose, stamp), stamp)
+                bag.write("/camera/depth/camera_info",
+                          camera_info_msg(depth.shape[1], depth.shape[0], stamp, OPTICAL_FRAME),
+                          stamp)
+                bag.write("/camera/depth/image", depth_image_msg(depth, stamp, OPTICAL_FRAME),
+                          stamp)
+                if frame.rgb_path:
+                    bag.write("/camera/rgb/image_color",
+                              rgb_image_msg(frame.rgb_path, stamp, OPTICAL_FRAME), stamp)
+                if progress:
+                    progress(i + 1, len(frames))
     return len(frames), without_pose

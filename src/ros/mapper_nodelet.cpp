@@ -1,6 +1,7 @@
-// Nodelet polyhedral_exploration/mapper: organized clouds of a depth camera -> scan polyhedra ->
-// the world map -> a path to the nearest reachable frontier. A thin adapter: conversions, TF,
-// parameters and publishing; the work is MappingPipeline's and PathPlanner's (core, no ROS).
+// Nodelet polyhedral_exploration/mapper: depth images (or organized clouds) of a depth camera ->
+// scan polyhedra -> the world map -> a path to the nearest reachable frontier. A thin adapter:
+// conversions, TF, parameters and publishing; the work is MappingPipeline's and PathPlanner's
+// (core, no ROS). Every frame received is answered by one ScanStats: integrated, or why not.
 #include <memory>
 #include <mutex>
 
@@ -10,6 +11,7 @@
 #include <nodelet/nodelet.h>
 #include <ros/ros.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_srvs/Trigger.h>
 #include <tf2_ros/buffer.h>
@@ -69,8 +71,13 @@ class MapperNodelet : public nodelet::Nodelet {
     info_sub_ = nh.subscribe("camera_info", 1, &MapperNodelet::cameraInfoCallback, this);
     // Queue of 2: a live camera's frames are dropped while a keyframe is being unioned (play_tum
     // waits for each frame's stats instead).
-    cloud_sub_ = nh.subscribe("points", 2, &MapperNodelet::cloudCallback, this);
-    NODELET_INFO("mapper: world frame '%s', planner %s, %d-face scans", params_.world_frame.c_str(),
+    if (params_.input == "points") {
+      frame_sub_ = nh.subscribe("points", 2, &MapperNodelet::cloudCallback, this);
+    } else {
+      frame_sub_ = nh.subscribe("depth", 2, &MapperNodelet::depthCallback, this);
+    }
+    NODELET_INFO("mapper: %s input, world frame '%s', planner %s, %d-face scans",
+                 params_.input.c_str(), params_.world_frame.c_str(),
                  params_.use_tetra_planner ? "on" : "off", params_.scan.reduction.target_faces);
     if (!pipeline_->map().empty()) publishMap(std_msgs::Header());
   }
@@ -107,15 +114,18 @@ class MapperNodelet : public nodelet::Nodelet {
     camera_info_ = msg;
   }
 
-  // Publishes stats for a frame the mapper could not take, with one throttled warning.
-  void reject(const sensor_msgs::PointCloud2& msg, const std::string& why) {
+  // A frame the mapper could not take: stats with the reason (one per frame, as for every frame)
+  // and one throttled warning.
+  void reject(const std_msgs::Header& frame_header, const std::string& why) {
+    std::lock_guard<std::mutex> lock(mutex_);
     ++frames_;
     ROS_WARN_THROTTLE(5.0, "mapper: frame skipped, map unchanged: %s", why.c_str());
     ScanStats stats;
-    stats.header = msg.header;
+    stats.header = frame_header;
     stats.frame = frames_;
     stats.integrated = false;
     stats.union_status = why;
+    stats.news_fraction = -1.0;
     fillMapSize(&stats);
     stats_pub_.publish(stats);
   }
@@ -128,39 +138,94 @@ class MapperNodelet : public nodelet::Nodelet {
     stats->map_bytes = size.bytes;
   }
 
-  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg) {
+  // What a frame needs besides its depth: the camera info and the ROS settings, copied under the
+  // lock so that the conversions and the TF wait run without it.
+  struct FrameContext {
+    sensor_msgs::CameraInfoConstPtr camera_info;
+    std::string world_frame;
+    double tf_timeout_s = 0.0;
+  };
+  FrameContext frameContext() {
     std::lock_guard<std::mutex> lock(mutex_);
+    return FrameContext{camera_info_, params_.world_frame, params_.tf_timeout_s};
+  }
+
+  void depthCallback(const sensor_msgs::ImageConstPtr& msg) {
     StageClock clock;
-    Eigen::Isometry3d T_world_camera;
+    const FrameContext context = frameContext();
     DepthImage depth;
     PinholeIntrinsics intrinsics;
+    Eigen::Isometry3d T_world_camera;
     try {
-      if (!camera_info_) throw std::invalid_argument("no camera info received yet");
-      const OrganizedCloud cloud = organizedCloudFromMsg(*msg);
-      intrinsics = intrinsicsFromMsg(*camera_info_, cloud.width, cloud.height);
-      const std::string frame = stripLeadingSlash(msg->header.frame_id);
-      if (frame.empty()) throw std::invalid_argument("the cloud has no frame id");
-      // A bounded wait: the transform of a bag's or a driver's frame may arrive just after it.
-      std::string why;
-      if (!tf_buffer_->canTransform(params_.world_frame, frame, msg->header.stamp,
-                                    ros::Duration(params_.tf_timeout_s), &why)) {
-        throw std::runtime_error("no transform " + params_.world_frame + " <- " + frame +
-                                 " at the cloud's stamp: " + why);
-      }
-      const auto transform =
-          tf_buffer_->lookupTransform(params_.world_frame, frame, msg->header.stamp);
-      T_world_camera = isometryFromMsg(transform.transform);
-      depth = depthImageFromCloud(cloud, intrinsics);
+      checkHeader(msg->header);
+      depth = depthImageFromMsg(*msg);
+      intrinsics = cameraIntrinsics(context, depth.width, depth.height);
+      T_world_camera = cameraPose(context, msg->header);
     } catch (const std::exception& error) {
-      reject(*msg, error.what());
+      reject(msg->header, error.what());
       return;
     }
+    process(msg->header, depth, intrinsics, T_world_camera, clock);
+  }
+
+  void cloudCallback(const sensor_msgs::PointCloud2ConstPtr& msg) {
+    StageClock clock;
+    const FrameContext context = frameContext();
+    DepthImage depth;
+    PinholeIntrinsics intrinsics;
+    Eigen::Isometry3d T_world_camera;
+    try {
+      checkHeader(msg->header);
+      const OrganizedCloud cloud = organizedCloudFromMsg(*msg);
+      intrinsics = cameraIntrinsics(context, cloud.width, cloud.height);
+      depth = depthImageFromCloud(cloud, intrinsics);
+      T_world_camera = cameraPose(context, msg->header);
+    } catch (const std::exception& error) {
+      reject(msg->header, error.what());
+      return;
+    }
+    process(msg->header, depth, intrinsics, T_world_camera, clock);
+  }
+
+  static void checkHeader(const std_msgs::Header& header) {
+    if (header.stamp.isZero()) {
+      throw std::invalid_argument(
+          "the frame's stamp is 0 (tf2 would give the latest transform: another frame's pose)");
+    }
+    if (stripLeadingSlash(header.frame_id).empty()) {
+      throw std::invalid_argument("the frame has no frame id");
+    }
+  }
+
+  static PinholeIntrinsics cameraIntrinsics(const FrameContext& context, int width, int height) {
+    if (!context.camera_info) throw std::invalid_argument("no camera info received yet");
+    return intrinsicsFromMsg(*context.camera_info, width, height);
+  }
+
+  // world <- the frame's optical frame at its stamp, waiting at most tf_timeout: the transform of
+  // a bag's or a driver's frame may arrive just after it. Runs without the mapper's lock.
+  Eigen::Isometry3d cameraPose(const FrameContext& context, const std_msgs::Header& header) {
+    const std::string frame = stripLeadingSlash(header.frame_id);
+    std::string why;
+    if (!tf_buffer_->canTransform(context.world_frame, frame, header.stamp,
+                                  ros::Duration(context.tf_timeout_s), &why)) {
+      throw std::runtime_error("no transform " + context.world_frame + " <- " + frame +
+                               " at the frame's stamp: " + why);
+    }
+    return isometryFromMsg(
+        tf_buffer_->lookupTransform(context.world_frame, frame, header.stamp).transform);
+  }
+
+  void process(const std_msgs::Header& frame_header, const DepthImage& depth,
+               const PinholeIntrinsics& intrinsics, const Eigen::Isometry3d& T_world_camera,
+               StageClock& clock) {
+    std::lock_guard<std::mutex> lock(mutex_);
     const FrameReport report = pipeline_->process(depth, intrinsics, T_world_camera);
     ++frames_;
     if (!report.ok) ROS_WARN_THROTTLE(5.0, "mapper: frame rejected: %s", report.status.c_str());
 
     std_msgs::Header header;
-    header.stamp = msg->header.stamp;
+    header.stamp = frame_header.stamp;
     header.frame_id = params_.world_frame;
     if (report.integration.keyframe) {
       publishMap(header);
@@ -174,7 +239,7 @@ class MapperNodelet : public nodelet::Nodelet {
     }
 
     ScanStats stats;
-    stats.header = msg->header;
+    stats.header = frame_header;
     stats.frame = frames_;
     stats.integrated = report.ok;
     stats.keyframe = report.integration.keyframe;
@@ -267,7 +332,7 @@ class MapperNodelet : public nodelet::Nodelet {
   std::unique_ptr<PathPlanner> planner_;
   std::unique_ptr<tf2_ros::Buffer> tf_buffer_;
   std::unique_ptr<tf2_ros::TransformListener> tf_listener_;
-  ros::Subscriber cloud_sub_, info_sub_;
+  ros::Subscriber frame_sub_, info_sub_;
   ros::Publisher map_markers_pub_, frontiers_pub_, path_pub_, path_marker_pub_, map_pub_,
       stats_pub_;
   ros::ServiceServer save_service_, load_service_, reset_service_;

@@ -1,5 +1,7 @@
 #include "polyhedral_exploration/ros/mapper_parameters.h"
 
+#include "polyhedral_exploration/core/value_check.h"
+
 #include "polyhedral_exploration/tools/map_options.h"
 #include "polyhedral_exploration/tools/planner_options.h"
 #include "polyhedral_exploration/tools/scan_options.h"
@@ -44,6 +46,7 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   read(nh, "connect_origin", &c.connect_origin);
   read(nh, "method", &c.reduction.method);
   readDouble(nh, "min_depth", &c.preparation.min_depth);
+  readDouble(nh, "max_depth", &c.preparation.max_depth);
   read(nh, "fill_holes", &c.preparation.fill_holes);
   read(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
   scan.bound_missing_within_given =
@@ -81,12 +84,20 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   read(nh, "use_tetra_planner", &p.use_tetra_planner);
 
   // ROS side.
+  read(nh, "input", &p.input);
+  if (p.input != "depth" && p.input != "points") {
+    throw std::invalid_argument("parameter ~input is '" + p.input + "'; allowed: depth or points");
+  }
   read(nh, "world_frame", &p.world_frame);
   readDouble(nh, "tf_timeout", &p.tf_timeout_s);
   read(nh, "load_map", &p.load_map);
   if (!p.world_frame.empty() && p.world_frame[0] == '/') p.world_frame.erase(0, 1);
   if (p.world_frame.empty()) throw std::invalid_argument("parameter ~world_frame is empty");
-  if (!(p.tf_timeout_s >= 0.0)) throw std::invalid_argument("parameter ~tf_timeout must be >= 0");
+  try {
+    requireInRange("tf_timeout", p.tf_timeout_s, closedRange(0.0, 60.0), "s");
+  } catch (const std::invalid_argument& error) {
+    throw std::invalid_argument(std::string("bad parameter: ") + error.what());
+  }
 
   try {
     p.scan.validate();

@@ -1,10 +1,10 @@
 #include "polyhedral_exploration/ros/ros_conversions.h"
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <stdexcept>
-
-#include <sensor_msgs/point_cloud2_iterator.h>
 
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
 
@@ -35,35 +35,137 @@ visualization_msgs::Marker baseMarker(const std_msgs::Header& header, const std:
 
 }  // namespace
 
+namespace {
+
+// Width and height of an image or organized cloud: each in [2, kMaxDepthImageSide].
+void requireFrameSize(const char* what, uint32_t width, uint32_t height) {
+  if (width < 2 || height < 2 || width > static_cast<uint32_t>(kMaxDepthImageSide) ||
+      height > static_cast<uint32_t>(kMaxDepthImageSide)) {
+    throw std::invalid_argument(std::string("the ") + what + " is " + std::to_string(width) + "x" +
+                                std::to_string(height) + "; allowed: 2 to " +
+                                std::to_string(kMaxDepthImageSide) +
+                                " pixels a side (an organized frame of a depth camera)");
+  }
+}
+
+// Rows of `step` bytes, each at least width x item_bytes, and data of exactly step x height.
+void requireRows(const char* what, const char* step_name, uint32_t step, const char* item_name,
+                 uint32_t item_bytes, uint32_t width, uint32_t height, size_t data_bytes) {
+  const uint64_t row_bytes = static_cast<uint64_t>(width) * item_bytes;
+  if (step < row_bytes) {
+    throw std::invalid_argument(std::string("the ") + what + "'s " + step_name + " of " +
+                                std::to_string(step) + " bytes is less than width x " + item_name +
+                                " = " + std::to_string(row_bytes));
+  }
+  const uint64_t expected = static_cast<uint64_t>(step) * height;
+  if (data_bytes != expected) {
+    throw std::invalid_argument(std::string("the ") + what + "'s data holds " +
+                                std::to_string(data_bytes) + " bytes; " + step_name +
+                                " x height is " + std::to_string(expected));
+  }
+}
+
+bool hostIsBigEndian() {
+  const uint16_t one = 1;
+  uint8_t first;
+  std::memcpy(&first, &one, 1);
+  return first == 0;
+}
+
+template <class T>
+T readValue(const uint8_t* bytes, bool swap) {
+  uint8_t copy[sizeof(T)];
+  std::memcpy(copy, bytes, sizeof(T));
+  if (swap) std::reverse(copy, copy + sizeof(T));
+  T value;
+  std::memcpy(&value, copy, sizeof(T));
+  return value;
+}
+
+}  // namespace
+
 OrganizedCloud organizedCloudFromMsg(const sensor_msgs::PointCloud2& msg) {
   if (msg.height <= 1) {
     throw std::invalid_argument("the cloud is not organized (height " + std::to_string(msg.height) +
                                 ", width " + std::to_string(msg.width) + ")");
   }
-  for (const char* name : {"x", "y", "z"}) {
+  requireFrameSize("cloud", msg.width, msg.height);
+  uint32_t offsets[3];
+  const char* names[3] = {"x", "y", "z"};
+  for (int axis = 0; axis < 3; ++axis) {
     bool found = false;
     for (const auto& field : msg.fields) {
-      if (field.name != name) continue;
+      if (field.name != names[axis]) continue;
+      if (found)
+        throw std::invalid_argument(std::string("the cloud has two fields '") + names[axis] + "'");
       found = true;
       if (field.datatype != sensor_msgs::PointField::FLOAT32 || field.count != 1) {
-        throw std::invalid_argument(std::string("the cloud's field '") + name +
+        throw std::invalid_argument(std::string("the cloud's field '") + names[axis] +
                                     "' is not one float32");
       }
+      if (static_cast<uint64_t>(field.offset) + 4 > msg.point_step) {
+        throw std::invalid_argument(std::string("the cloud's field '") + names[axis] +
+                                    "' at byte " + std::to_string(field.offset) +
+                                    " lies beyond its point_step of " +
+                                    std::to_string(msg.point_step) + " bytes");
+      }
+      offsets[axis] = field.offset;
     }
-    if (!found) throw std::invalid_argument(std::string("the cloud has no field '") + name + "'");
+    if (!found)
+      throw std::invalid_argument(std::string("the cloud has no field '") + names[axis] + "'");
   }
-  if (msg.is_bigendian) throw std::invalid_argument("the cloud is big-endian");
-  if (msg.point_step < 12 || msg.row_step < msg.width * msg.point_step ||
-      msg.data.size() < static_cast<size_t>(msg.row_step) * msg.height) {
-    throw std::invalid_argument("the cloud's data is shorter than its width x height");
-  }
+  requireRows("cloud", "row_step", msg.row_step, "point_step", msg.point_step, msg.width,
+              msg.height, msg.data.size());
+  const bool swap = static_cast<bool>(msg.is_bigendian) != hostIsBigEndian();
   OrganizedCloud cloud;
   cloud.width = static_cast<int>(msg.width);
   cloud.height = static_cast<int>(msg.height);
-  cloud.points_camera.reserve(static_cast<size_t>(msg.width) * msg.height);
-  sensor_msgs::PointCloud2ConstIterator<float> x(msg, "x"), y(msg, "y"), z(msg, "z");
-  for (; x != x.end(); ++x, ++y, ++z) cloud.points_camera.emplace_back(*x, *y, *z);
+  cloud.points_camera.resize(static_cast<size_t>(msg.width) * msg.height);
+  for (uint32_t row = 0; row < msg.height; ++row) {
+    const uint8_t* row_data = msg.data.data() + static_cast<uint64_t>(row) * msg.row_step;
+    for (uint32_t col = 0; col < msg.width; ++col) {  // padding after each row is skipped
+      const uint8_t* point = row_data + static_cast<uint64_t>(col) * msg.point_step;
+      Eigen::Vector3f& p = cloud.points_camera[static_cast<size_t>(row) * msg.width + col];
+      for (int axis = 0; axis < 3; ++axis) p[axis] = readValue<float>(point + offsets[axis], swap);
+    }
+  }
   return cloud;
+}
+
+DepthImage depthImageFromMsg(const sensor_msgs::Image& msg) {
+  const std::string& encoding = msg.encoding;
+  const bool millimetres = encoding == "16UC1" || encoding == "mono16";
+  const bool metres = encoding == "32FC1";
+  if (!millimetres && !metres) {
+    throw std::invalid_argument("the depth image's encoding is '" + encoding.substr(0, 32) +
+                                "'; allowed: 16UC1 or mono16 (millimetres, 0 = missing) or 32FC1 "
+                                "(metres, NaN or 0 = missing)");
+  }
+  requireFrameSize("depth image", msg.width, msg.height);
+  requireRows("depth image", "step", msg.step, millimetres ? "2" : "4", millimetres ? 2 : 4,
+              msg.width, msg.height, msg.data.size());
+  const bool swap = static_cast<bool>(msg.is_bigendian) != hostIsBigEndian();
+  DepthImage image;
+  image.width = static_cast<int>(msg.width);
+  image.height = static_cast<int>(msg.height);
+  image.depth_m.resize(static_cast<size_t>(msg.width) * msg.height);
+  const float missing = std::numeric_limits<float>::quiet_NaN();
+  for (uint32_t row = 0; row < msg.height; ++row) {
+    const uint8_t* row_data = msg.data.data() + static_cast<uint64_t>(row) * msg.step;
+    float* out = image.depth_m.data() + static_cast<size_t>(row) * msg.width;
+    for (uint32_t col = 0; col < msg.width; ++col) {
+      float depth_m;
+      if (millimetres) {
+        const uint16_t mm = readValue<uint16_t>(row_data + 2 * col, swap);
+        depth_m = mm == 0 ? missing : 0.001f * mm;  // as depth_image_proc's DepthTraits
+      } else {
+        depth_m = readValue<float>(row_data + 4 * col, swap);
+        if (!(depth_m > 0.0f)) depth_m = missing;  // NaN, 0, negative: no measurement
+      }
+      out[col] = depth_m;
+    }
+  }
+  return image;
 }
 
 PinholeIntrinsics intrinsicsFromMsg(const sensor_msgs::CameraInfo& msg, int width, int height) {
@@ -71,6 +173,13 @@ PinholeIntrinsics intrinsicsFromMsg(const sensor_msgs::CameraInfo& msg, int widt
     throw std::invalid_argument("the camera info is for " + std::to_string(msg.width) + "x" +
                                 std::to_string(msg.height) + " images, the cloud is " +
                                 std::to_string(width) + "x" + std::to_string(height));
+  }
+  for (double k : msg.K) {
+    if (!std::isfinite(k)) throw std::invalid_argument("the camera info's K is not finite");
+  }
+  if (msg.K[3] != 0.0 || msg.K[6] != 0.0 || msg.K[7] != 0.0 || msg.K[8] != 1.0) {
+    throw std::invalid_argument(
+        "the camera info's K is not a pinhole matrix [fx 0 cx; 0 fy cy; 0 0 1]");
   }
   PinholeIntrinsics intrinsics;
   intrinsics.fx = msg.K[0];

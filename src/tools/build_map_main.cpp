@@ -5,18 +5,21 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
-#include <fstream>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include "polyhedral_exploration/core/atomic_file.h"
 #include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
+#include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/core/world_map.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
 #include "polyhedral_exploration/tools/json_writer.h"
@@ -122,6 +125,11 @@ Arguments parseArguments(int argc, char** argv) {
   if (first_operand + 1 != argc) throw pe::UsageError("give exactly one TUM folder");
   args.folder = argv[first_operand];
   args.scan.finishForMap();
+  pe::checkAsUsage([&] {
+    args.map.validate();
+    args.scan.config.validate();
+    pe::requireInRange("--depth-scale", args.scan.depth_scale, pe::kDepthScaleRange, "counts/m");
+  });
   return args;
 }
 
@@ -135,8 +143,6 @@ int run(const Arguments& args) {
   if (!pe::keepFreedMemoryForReuse()) {  // frame after frame: no page faults for the same buffers
     std::fprintf(stderr, "%s: mallopt refused; frames may page-fault more\n", kProgram);
   }
-  args.map.validate();
-  args.scan.config.validate();
   const pe::TumSequence sequence = pe::readTumSequence(args.folder);
   pe::MappingPipeline pipeline(args.scan.config, args.load_path.empty()
                                                      ? pe::WorldMap(args.map)
@@ -147,11 +153,14 @@ int run(const Arguments& args) {
     frames.push_back(&sequence.frames[i]);
   if (args.max_frames > 0 && static_cast<int>(frames.size()) > args.max_frames)
     frames.resize(args.max_frames);
-  std::ofstream stats;
-  if (!args.stats_path.empty()) {
-    stats.open(args.stats_path);
-    if (!stats) throw std::runtime_error(args.stats_path + ": cannot write");
+  if (frames.empty()) {
+    throw std::runtime_error(args.folder + ": no depth frame with a ground-truth pose (" +
+                             std::to_string(sequence.frames_without_pose) + " without one)");
   }
+  std::unique_ptr<pe::AtomicFile> stats;  // written line by line, in place only at the end
+  if (!args.stats_path.empty()) stats = std::make_unique<pe::AtomicFile>(args.stats_path);
+  bool intrinsics_checked = false;  // against the first frame read: a usage mistake if wrong
+  std::string first_failure;
   pe::ProgressBar progress(kProgram, static_cast<int>(frames.size()));
   std::vector<double> scan_ms, union_ms, simplify_ms;
   int failed = 0, unreadable = 0;
@@ -164,6 +173,10 @@ int run(const Arguments& args) {
       pe::DepthImage depth;
       const auto read_depth = [&]() -> const pe::DepthImage& {
         depth = pe::readTumDepthPng(frame.depth_path, args.scan.depth_scale);
+        if (!intrinsics_checked) {
+          pe::checkAsUsage([&] { args.scan.intrinsics.validate(depth.width, depth.height); });
+          intrinsics_checked = true;
+        }
         return depth;
       };
       pe::Polyhedron scan;
@@ -187,6 +200,7 @@ int run(const Arguments& args) {
       beyond_m2 += report.simplification_beyond_m2;
       deviation_max_m = std::max(deviation_max_m, report.simplification_max_m);
       failed += frame_report.ok ? 0 : 1;
+      if (!frame_report.ok && first_failure.empty()) first_failure = frame_report.status;
       line.field("scan_ms", frame_report.scan_times.total())
           .field("scan_faces", frame_report.scan_faces)
           .field("settle_ms", report.settle_ms)
@@ -230,19 +244,29 @@ int run(const Arguments& args) {
         std::snprintf(detail, sizeof(detail), "| %s", frame_report.ok ? "known view" : "FAILED");
       }
       progress.update(static_cast<int>(i + 1), detail);
+    } catch (const pe::UsageError&) {
+      throw;
     } catch (const std::exception& error) {  // an unreadable frame is skipped, counted and reported
       ++unreadable;
+      if (first_failure.empty()) first_failure = error.what();
       line.field("union_status", std::string("frame skipped: ") + error.what());
       progress.update(static_cast<int>(i + 1), "| frame skipped");
     }
     line.endObject();
-    if (stats.is_open()) stats << line.str() << "\n";
+    if (stats) stats->stream() << line.str() << "\n";
+  }
+  const size_t integrated = frames.size() - unreadable - failed;
+  if (integrated == 0) {
+    throw std::runtime_error("none of the " + std::to_string(frames.size()) + " frames of " +
+                             args.folder + " could be used (" + std::to_string(failed) +
+                             " rejected, " + std::to_string(unreadable) +
+                             " unreadable; the first: " + first_failure + ")");
   }
   if (!args.output_path.empty()) pe::saveMap(args.output_path, map);
+  if (stats) stats->commit();
   const pe::MapStats s = map.stats();
   std::printf("%s: %zu frames integrated (%d failed unions, %d unreadable, %d without a pose)\n",
-              kProgram, frames.size() - unreadable - failed, failed, unreadable,
-              sequence.frames_without_pose);
+              kProgram, integrated, failed, unreadable, sequence.frames_without_pose);
   std::printf("  new views   %zu of the frames were scanned (the rest repeat a keyframe's view)\n",
               scan_ms.size());
   std::printf("  per view    median scan %.1f ms, union %.1f ms, simplify %.1f ms\n",

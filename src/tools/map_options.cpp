@@ -45,6 +45,10 @@ const MapSwitch kMapSwitches[] = {
      "... or this much turned (degrees) from earlier views"},
     {"keyframe-news-fraction", &WorldMapConfig::keyframe_news_fraction,
      "... or when this share of its depth points lies outside the map; 0 = the pose rule alone"},
+    {"max-coordinate", &WorldMapConfig::max_coordinate,
+     "scans and poses farther than this from the world origin (metres, any axis) are refused"},
+    {"integration-timeout", &WorldMapConfig::integration_timeout,
+     "a frame's integration still running after this many seconds is abandoned; 0 = no limit"},
     {"union-retries", nullptr, "retries of a failed union with a slightly shrunk scan"},
 };
 constexpr int kMapSwitchCount = sizeof(kMapSwitches) / sizeof(kMapSwitches[0]);

@@ -9,8 +9,10 @@
 #include <string>
 #include <vector>
 
+#include "polyhedral_exploration/core/atomic_file.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/path_planner.h"
+#include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
 #include "polyhedral_exploration/tools/json_writer.h"
@@ -68,6 +70,10 @@ Eigen::Vector3d parsePoint(const std::string& option, const char* text) {
   std::string rest;
   if (!(in >> p.x() >> p.y() >> p.z()) || (in >> rest) || !p.allFinite())
     throw pe::UsageError(option + " expects three numbers \"x y z\", got '" + text + "'");
+  if (p.cwiseAbs().maxCoeff() > pe::kDefaultMaxCoordinateM) {
+    throw pe::UsageError(option + " lies farther than max_coordinate (" +
+                         std::to_string(pe::kDefaultMaxCoordinateM) + " m) from the origin");
+  }
   return p;
 }
 
@@ -134,8 +140,8 @@ void writePoint(pe::JsonWriter* json, const Eigen::Vector3d& p) {
 }
 
 void writePolyline(const std::string& path, const std::vector<Eigen::Vector3d>& points) {
-  std::ofstream out(path);
-  if (!out) throw std::runtime_error(path + ": cannot write");
+  pe::AtomicFile file(path);
+  std::ostream& out = file.stream();
   out.precision(9);
   const bool obj = path.size() >= 4 && path.compare(path.size() - 4, 4, ".obj") == 0;
   if (obj) {
@@ -153,7 +159,7 @@ void writePolyline(const std::string& path, const std::vector<Eigen::Vector3d>& 
     for (const auto& p : points) out << p.x() << " " << p.y() << " " << p.z() << "\n";
     for (size_t i = 0; i < edges; ++i) out << i << " " << i + 1 << "\n";
   }
-  if (!out) throw std::runtime_error(path + ": write failed");
+  file.commit();
 }
 
 int run(const Arguments& args) {
@@ -221,11 +227,7 @@ int run(const Arguments& args) {
       .endObject()
       .field("total_ms", total_ms)
       .endObject();
-  if (!args.output_path.empty()) {
-    std::ofstream out(args.output_path);
-    out << json.str() << "\n";
-    if (!out) throw std::runtime_error(args.output_path + ": cannot write");
-  }
+  if (!args.output_path.empty()) pe::writeFileAtomically(args.output_path, json.str() + "\n");
   if (!args.polyline_path.empty()) writePolyline(args.polyline_path, result.path);
 
   std::printf("%s: %s", kProgram, result.goal_type.c_str());

@@ -23,6 +23,7 @@ enum LongOnly {
   kFlipEdges,
   kFarFrontierWeight,
   kMinDepth,
+  kMaxDepth,
   kValueBand,
   kFlatBlockTolerance,
   kFillHoles,
@@ -78,6 +79,7 @@ void appendScanLongOptions(std::vector<option>* options) {
       {"flip-edges", required_argument, nullptr, kFlipEdges},
       {"far-frontier-weight", required_argument, nullptr, kFarFrontierWeight},
       {"min-depth", required_argument, nullptr, kMinDepth},
+      {"max-depth", required_argument, nullptr, kMaxDepth},
       {"value-band", required_argument, nullptr, kValueBand},
       {"flat-block-tolerance", required_argument, nullptr, kFlatBlockTolerance},
       {"fill-holes", required_argument, nullptr, kFillHoles},
@@ -180,6 +182,9 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
     case kMinDepth:
       config.preparation.min_depth = parseDoubleOption("--min-depth", argument);
       return true;
+    case kMaxDepth:
+      config.preparation.max_depth = parseDoubleOption("--max-depth", argument);
+      return true;
     default:
       return false;
   }
@@ -278,6 +283,9 @@ std::string scanOptionsHelp() {
          ")\n"
          "      --min-depth M         depths below this count as missing (default " +
          num(c.preparation.min_depth) +
+         ")\n"
+         "      --max-depth M         depths beyond this count as missing (default " +
+         num(c.preparation.max_depth) +
          ")\n"
          "      --fx --fy --cx --cy   pinhole intrinsics in pixels (default 525 525 319.5 239.5)\n"
          "      --depth-scale S       depth PNG counts per metre (default 5000, TUM)\n";

@@ -9,12 +9,16 @@
 #include <string>
 #include <vector>
 
+#include "polyhedral_exploration/core/atomic_file.h"
 #include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/mesh_validation.h"
+#include "polyhedral_exploration/core/pcd_io.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/surface_distance.h"
+#include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
 #include "polyhedral_exploration/tools/json_writer.h"
 #include "polyhedral_exploration/tools/scan_options.h"
@@ -30,7 +34,7 @@ enum Option { kDepth = 2000, kPcd, kPose, kOutput, kStats, kAscii, kNoEvaluate }
 struct Arguments {
   pe::ScanOptions scan;
   std::string depth_path, pcd_path, output_path, stats_path;
-  std::string pose_text;
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  // --pose
   bool ascii = false;
   bool evaluate = true;
 };
@@ -74,7 +78,10 @@ Arguments parseArguments(int argc, char** argv) {
         args.pcd_path = value;
         return true;
       case kPose:
-        args.pose_text = value;
+        pe::checkAsUsage([&] {
+          args.T_world_camera = pe::parsePose(value);
+          pe::requirePoseWithin("--pose", args.T_world_camera, pe::kDefaultMaxCoordinateM);
+        });
         return true;
       case kOutput:
         args.output_path = value;
@@ -100,6 +107,10 @@ Arguments parseArguments(int argc, char** argv) {
     throw pe::UsageError("give exactly one of --depth FILE.png or --pcd FILE.pcd");
   }
   args.scan.finish();
+  pe::checkAsUsage([&] {
+    args.scan.config.validate();
+    pe::requireInRange("--depth-scale", args.scan.depth_scale, pe::kDepthScaleRange, "counts/m");
+  });
   return args;
 }
 
@@ -117,18 +128,13 @@ int run(const Arguments& args) {
     depth = pe::depthImageFromCloud(pe::readOrganizedPcd(args.pcd_path), args.scan.intrinsics);
   }
   const double load_ms = msSince(load_start);
-  const Eigen::Isometry3d T_world_camera =
-      args.pose_text.empty() ? Eigen::Isometry3d::Identity() : pe::parsePose(args.pose_text);
+  pe::checkAsUsage([&] { args.scan.intrinsics.validate(depth.width, depth.height); });
+  const Eigen::Isometry3d& T_world_camera = args.T_world_camera;
 
   pe::ScanIntermediates intermediates;
   const pe::ScanPolyhedronResult result =
       pe::scanToPolyhedron(depth, args.scan.intrinsics, T_world_camera, args.scan.config,
                            args.evaluate ? &intermediates : nullptr);
-  if (!args.output_path.empty()) {
-    pe::writePolyhedronPly(
-        args.output_path, result.polyhedron,
-        args.ascii ? pe::PlyEncoding::kAscii : pe::PlyEncoding::kBinaryLittleEndian);
-  }
 
   const pe::Polyhedron& poly = result.polyhedron;
   const auto counts = poly.faceTypeCounts();
@@ -168,6 +174,7 @@ int run(const Arguments& args) {
         1000 * error.rms_m, 1000 * error.max_m, error.points, 100 * type_agreement,
         args.scan.config.connect_origin ? validity.describe().c_str() : "open surface (-o)");
   }
+  std::string stats_text;
   if (!args.stats_path.empty()) {
     pe::JsonWriter json;
     const auto& cfg = args.scan.config;
@@ -261,10 +268,15 @@ int run(const Arguments& args) {
           .endObject();
     }
     json.field("type_agreement", type_agreement).endObject();
-    std::ofstream out(args.stats_path);
-    out << json.str() << "\n";
-    if (!out) throw std::runtime_error(args.stats_path + ": cannot write stats");
+    stats_text = json.str() + "\n";
   }
+  // Both outputs at the end, each all or nothing.
+  if (!args.output_path.empty()) {
+    pe::writePolyhedronPly(
+        args.output_path, result.polyhedron,
+        args.ascii ? pe::PlyEncoding::kAscii : pe::PlyEncoding::kBinaryLittleEndian);
+  }
+  if (!stats_text.empty()) pe::writeFileAtomically(args.stats_path, stats_text);
   return 0;
 }
 

@@ -259,7 +259,9 @@ TEST(SimplifyBlockMesh, FrontierInsideAnObstacleSimplifiesWithinTheFrontierToler
     }
     for (auto v : CGAL::vertices_around_face(mesh.halfedge(f), mesh)) {
       const Kernel::Point_3& p = mesh.point(v);
-      if (p.z() > 2.4) EXPECT_EQ(p.z(), 2.5) << "an obstacle face on the top moved";
+      if (p.z() > 2.4) {
+        EXPECT_EQ(p.z(), 2.5) << "an obstacle face on the top moved";
+      }
     }
   }
   EXPECT_EQ(below_the_top, 0);

@@ -14,6 +14,7 @@
 
 #include "../common/box_polyhedron.h"
 #include "polyhedral_exploration/core/box_clipping.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/pinhole_intrinsics.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/tum_dataset.h"

@@ -61,6 +61,7 @@ std::map<std::string, double> mapScanDefaults() {
       {"crop_dead_border", c.preparation.crop_dead_border},
       {"frontier_distance", c.preparation.frontier_distance},
       {"min_depth", c.preparation.min_depth},
+      {"max_depth", c.preparation.max_depth},
       {"fill_holes", c.preparation.fill_holes},
       {"bound_enclosed_missing", c.preparation.bound_enclosed_missing},
       {"bound_missing_within", c.preparation.bound_missing_within},

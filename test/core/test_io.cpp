@@ -11,6 +11,8 @@
 
 #include "../common/synthetic_depth.h"
 #include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/depth_png.h"
+#include "polyhedral_exploration/core/pcd_io.h"
 #include "polyhedral_exploration/core/ply_io.h"
 #include "polyhedral_exploration/core/rigid_pose.h"
 

@@ -17,6 +17,7 @@
 
 #include "../common/box_polyhedron.h"
 #include "../common/cli_run.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"

@@ -16,7 +16,9 @@
 #include "../common/cli_run.h"
 #include "../common/synthetic_depth.h"
 #include "polyhedral_exploration/core/depth_image.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/mesh_validation.h"
+#include "polyhedral_exploration/core/pcd_io.h"
 #include "polyhedral_exploration/core/scan_to_polyhedron.h"
 #include "polyhedral_exploration/core/surface_distance.h"
 
@@ -309,19 +311,25 @@ TEST(ScanToPolyhedronCli, BadInputExitsNonZeroWithOneLine) {
       {"--depth " + dir + "/missing.png", 1},
       {"--depth " + dir + "/text.png", 1},
       {"--depth " + dir + "/cut.png", 1},
-      {"--depth " + dir + "/empty.png", 1},
+      {"--depth " + dir + "/empty.png --fx 10 --fy 10 --cx 3.5 --cy 3.5", 1},
       {"--pcd " + dir + "/flat.pcd", 1},
-      {"--depth " + frame + " --fx -5", 1},
-      {"--depth " + frame + " --cx 1e9", 1},
-      {"--depth " + frame + " --pose '1 2 3'", 1},
-      {"--depth " + frame + " -m 9", 1},
       {"--depth " + frame + " -c 400", 1},
       {"--depth " + frame + " --output /nonexistent/dir/out.ply", 1},
+      // Switch values out of their range are usage mistakes.
+      {"--depth " + dir + "/empty.png", 2},  // the default intrinsics do not fit 8x8 pixels
+      {"--depth " + frame + " --fx -5", 2},
+      {"--depth " + frame + " --fx 1e-300", 2},
+      {"--depth " + frame + " --cx 1e9", 2},
+      {"--depth " + frame + " --pose '1 2 3'", 2},
+      {"--depth " + frame + " --pose '1e300 0 0 0 0 0 1'", 2},
+      {"--depth " + frame + " -f 1e300", 2},
+      {"--depth " + frame + " -m 9", 2},
+      {"--depth " + frame + " --depth-scale 0", 2},
       {"--depth " + frame + " --limit abc", 2},
       {"--depth " + frame + " --bogus", 2},
       {"--depth " + frame + " --pace-type-budget 2", 2},
       {"--depth " + frame + " --flip-edges yes", 2},
-      {"--depth " + frame + " --far-frontier-weight 2", 1},
+      {"--depth " + frame + " --far-frontier-weight 2", 2},
       {"", 2},
   };
   for (const auto& c : cases) {

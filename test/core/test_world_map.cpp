@@ -14,6 +14,7 @@
 #include "../common/box_polyhedron.h"
 #include "../common/cli_run.h"
 #include "../common/synthetic_depth.h"
+#include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
 #include "polyhedral_exploration/core/mesh_validation.h"
@@ -434,11 +435,19 @@ TEST(WorldMap, RejectedScanLeavesTheMapByteIdentical) {
   for (auto& face : inside_out.faces) std::swap(face[1], face[2]);
   Eigen::Isometry3d bad_pose = kIdentity;
   bad_pose.translation().x() = std::nan("");
+  // Coordinates beyond max_coordinate (1e4 m): refused before any geometry (at 1e30 the inside
+  // tests of CGAL's AABB tree crawled for minutes).
+  Polyhedron far_away =
+      boxPolyhedron({1e30, 0.5, 0.5}, {2e30, 1.5, 1.2}, allOf(FaceType::kObstacle));
+  Eigen::Isometry3d far_pose = kIdentity;
+  far_pose.translation().x() = 2e4;
+  Eigen::Isometry3d sheared = kIdentity;  // finite, but no rotation
+  sheared.linear()(0, 1) = 0.5;
 
-  const std::pair<const Polyhedron*, const Eigen::Isometry3d*> cases[] = {{&open, &kIdentity},
-                                                                          {&not_finite, &kIdentity},
-                                                                          {&inside_out, &kIdentity},
-                                                                          {&open, &bad_pose}};
+  const std::pair<const Polyhedron*, const Eigen::Isometry3d*> cases[] = {
+      {&open, &kIdentity},    {&not_finite, &kIdentity}, {&inside_out, &kIdentity},
+      {&open, &bad_pose},     {&far_away, &kIdentity},   {&inside_out, &far_pose},
+      {&inside_out, &sheared}};
   for (const auto& entry : cases) {
     const IntegrationReport report = map.integrate(*entry.first, *entry.second);
     EXPECT_FALSE(report.ok);
@@ -447,6 +456,37 @@ TEST(WorldMap, RejectedScanLeavesTheMapByteIdentical) {
     EXPECT_TRUE(fileBytes(before) == fileBytes(after))
         << "the map changed after: " << report.status;
   }
+  std::remove(before.c_str());
+  std::remove(after.c_str());
+}
+
+// An integration that runs past integration_timeout is abandoned: the report says so, the map is
+// byte for byte as it was, and the next scan is unioned as usual.
+TEST(WorldMap, AnIntegrationPastItsTimeoutIsAbandonedAndTheMapStays) {
+  WorldMapConfig config = testing::unionEverythingConfig(1.0);
+  WorldMap map(config);
+  ASSERT_TRUE(
+      map.integrate(boxPolyhedron({0.2, 0.2, 0.2}, {1.4, 1.1, 0.9}, allOf(FaceType::kObstacle)),
+                    kIdentity)
+          .ok);
+  const std::string before = tempPath("before_timeout.ply"), after = tempPath("after_timeout.ply");
+  saveMap(before, map);
+  const Polyhedron next =
+      boxPolyhedron({0.5, 0.5, 0.5}, {2.8, 1.5, 1.2}, allOf(FaceType::kFrontierFar));
+  config.integration_timeout = 1e-9;  // seconds: past before the first block
+  map.setConfig(config);
+  const IntegrationReport timed_out = map.integrate(next, kIdentity);
+  EXPECT_FALSE(timed_out.ok);
+  EXPECT_TRUE(timed_out.timed_out);
+  EXPECT_NE(timed_out.status.find("integration_timeout"), std::string::npos) << timed_out.status;
+  saveMap(after, map);
+  EXPECT_TRUE(fileBytes(before) == fileBytes(after));
+  EXPECT_EQ(map.keyframes().size(), 1u);
+  config.integration_timeout = 10.0;
+  map.setConfig(config);
+  const IntegrationReport unioned = map.integrate(next, kIdentity);
+  EXPECT_TRUE(unioned.ok) << unioned.status;
+  EXPECT_FALSE(unioned.timed_out);
   std::remove(before.c_str());
   std::remove(after.c_str());
 }
@@ -525,7 +565,9 @@ TEST(MappingPipeline, AViewBesideAKeyframeThatSeesPastTheMapIsUnioned) {
     const FrameReport again = pipeline.process(frame(wall, T_on), room.intrinsics, T_on);
     EXPECT_TRUE(again.ok && !again.scanned) << again.status;
     EXPECT_EQ(again.status.rfind("ok: no new view", 0), 0u) << again.status;
-    if (news_fraction > 0.0) EXPECT_LT(again.news_fraction, 0.01);
+    if (news_fraction > 0.0) {
+      EXPECT_LT(again.news_fraction, 0.01);
+    }
     EXPECT_EQ(pipeline.map().size().faces, faces);
   }
 }
@@ -764,6 +806,10 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
        std::numeric_limits<double>::quiet_NaN()},
       {"keyframe_news_fraction", &WorldMapConfig::keyframe_news_fraction, 1.5},
       {"keyframe_news_fraction", &WorldMapConfig::keyframe_news_fraction, -0.1},
+      {"block_size", &WorldMapConfig::block_size, 0.001},  // minutes and gigabytes a scan
+      {"max_coordinate", &WorldMapConfig::max_coordinate, 0.0},
+      {"integration_timeout", &WorldMapConfig::integration_timeout, -1.0},
+      {"change_tolerance", &WorldMapConfig::change_tolerance, 1e300},
   };
   for (const Bad& entry : bad) {
     WorldMapConfig config;
@@ -772,7 +818,9 @@ TEST(WorldMap, ConfigValidationNamesTheField) {
       WorldMap map(config);
       ADD_FAILURE() << entry.field << " = " << entry.value << " was accepted";
     } catch (const std::invalid_argument& error) {
+      // One line: the field, its value and the allowed range.
       EXPECT_NE(std::string(error.what()).find(entry.field), std::string::npos) << error.what();
+      EXPECT_NE(std::string(error.what()).find("allowed"), std::string::npos) << error.what();
     }
   }
 }
@@ -901,17 +949,17 @@ TEST(WorldMapTum, SameViewsUnionedAgainAndAgainConverge) {
   EXPECT_GE(new_views, 2);
 }
 
-// A bad block grid stops build_map before any frame, with one line naming the switch.
+// A bad block grid stops build_map before any frame, with one line naming the switch (a usage
+// mistake: exit status 2).
 TEST(WorldMapTum, BuildMapRefusesABadBlockGrid) {
   const std::string path = tempPath("bad_grid.ply");
-  const std::pair<const char*, int> cases[] = {{"--block-grid-shift 1.5", 1},
-                                               {"--block-grid-shift x", 2}};
+  const std::pair<const char*, int> cases[] = {
+      {"--block-grid-shift 1.5", 2}, {"--block-grid-shift x", 2}, {"--block-size 0.001", 2}};
   for (const auto& c : cases) {
     const testing::CliRun run = testing::runCli(
         PE_BUILD_MAP, std::string(PE_TUM_DIR) + " --max-frames 1 --output " + path + " " + c.first);
     EXPECT_EQ(run.status, c.second) << c.first << ": " << run.output;
     EXPECT_NE(run.output.find("block"), std::string::npos) << run.output;
-    EXPECT_NE(run.output.find("shift"), std::string::npos) << run.output;
     std::ifstream written(path);
     EXPECT_FALSE(written.good()) << c.first << " wrote a map";
   }

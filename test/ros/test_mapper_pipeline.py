@@ -1,8 +1,8 @@
 #!/usr/bin/env python3
-"""rostest: the shipped TUM frames, as a bag made by tum_to_bag, played lockstep through
-depth_image_proc/point_cloud_xyz and the mapper nodelet (test/ros/mapper_pipeline.test); then bad
-input straight to the mapper, which must skip it with a reason and leave the map as it was."""
-import math
+"""rostest: the shipped TUM frames, as a bag made by tum_to_bag, played lockstep to the mapper
+nodelet's depth-image input and, through depth_image_proc/point_cloud_xyz, to a second mapper's
+cloud input (test/ros/mapper_pipeline.test): both take every frame and make the same map. Then a
+mapper without camera info, and live reconfiguration. (Hostile input: test_fuzz_inputs.py.)"""
 import os
 import shutil
 import struct
@@ -15,14 +15,13 @@ import unittest
 import dynamic_reconfigure.client
 import rospy
 import rostest
-import tf2_ros
-from geometry_msgs.msg import TransformStamped
 from nav_msgs.msg import Path
-from sensor_msgs.msg import PointCloud2, PointField
+from sensor_msgs.msg import Image
 from visualization_msgs.msg import MarkerArray
 
 from polyhedral_exploration.lockstep_player import LockstepPlayer
 from polyhedral_exploration.msg import PolyhedralMap, ScanStats
+from polyhedral_exploration.srv import SaveMap
 from polyhedral_exploration.tum_bag import OPTICAL_FRAME, write_tum_bag
 
 
@@ -52,19 +51,14 @@ def closed_and_oriented(map_msg):
     return all((b, a) in directed for a, b in directed)
 
 
-def cloud(width, height, points, frame_id, stamp, x_datatype=PointField.FLOAT32):
-    msg = PointCloud2()
+def depth_image(width, height, value, frame_id, stamp):
+    msg = Image()
     msg.header.stamp = stamp
     msg.header.frame_id = frame_id
     msg.width, msg.height = width, height
-    size = 8 if x_datatype == PointField.FLOAT64 else 4
-    msg.fields = [PointField("x", 0, x_datatype, 1), PointField("y", size, PointField.FLOAT32, 1),
-                  PointField("z", size + 4, PointField.FLOAT32, 1)]
-    msg.point_step = size + 8
-    msg.row_step = msg.point_step * width
-    fmt = ("<dff" if size == 8 else "<fff")
-    msg.data = b"".join(struct.pack(fmt, *p) for p in points)
-    msg.is_dense = False
+    msg.encoding = "32FC1"
+    msg.step = 4 * width
+    msg.data = struct.pack("<f", value) * (width * height)
     return msg
 
 
@@ -85,9 +79,11 @@ class MapperPipelineTest(unittest.TestCase):
         shutil.rmtree(cls.workdir, ignore_errors=True)
 
     def test_a_every_shipped_frame_is_integrated(self):
-        player = LockstepPlayer(self.bag, frame_timeout_s=120.0)
+        player = LockstepPlayer(self.bag, ["/scan_stats", "/cloud/scan_stats"],
+                                frame_timeout_s=120.0)
         player.wait_for_pipeline()
         stats = player.play()
+        cloud_stats = player.stats_by_topic["/cloud/scan_stats"]
         self.assertEqual(self.written, 200)
         self.assertEqual(len(stats), 200, "a ScanStats for every frame played")
         failures = [(s.header.stamp.to_sec(), s.union_status) for s in stats if not s.integrated]
@@ -123,10 +119,22 @@ class MapperPipelineTest(unittest.TestCase):
         self.assertGreater(len(self.frontiers.msg.markers[0].points), 10)
         self.assertIsNotNone(self.path.msg, "a path was published")
         self.assertGreaterEqual(len(self.path.msg.poses), 2, "a path to a frontier")
-        self.__class__.faces_after_playback = stats[-1].map_faces
+        # The cloud input took the same frames and made the same map, byte for byte: the cloud
+        # holds each pixel's depth as its z.
+        self.assertEqual(len(cloud_stats), 200)
+        self.assertEqual([s.union_status for s in cloud_stats], [s.union_status for s in stats])
+        maps = {}
+        for name in ("/mapper", "/cloud/mapper"):
+            path = os.path.join(self.workdir, name.replace("/", "_") + ".ply")
+            rospy.wait_for_service(name + "/save_map", timeout=30.0)
+            answer = rospy.ServiceProxy(name + "/save_map", SaveMap)(path)
+            self.assertTrue(answer.success, answer.message)
+            with open(path, "rb") as stream:
+                maps[name] = stream.read()
+        self.assertEqual(maps["/mapper"], maps["/cloud/mapper"])
 
-    def bad_frame(self, msg, expected_reason, ns=""):
-        """Publishes msg on the input of the mapper in namespace `ns`; returns its ScanStats."""
+    def bad_frame(self, msg, expected_reason, ns):
+        """Publishes the depth image msg to the mapper in namespace `ns`; returns its ScanStats."""
         done = threading.Event()
         result = []
 
@@ -136,8 +144,7 @@ class MapperPipelineTest(unittest.TestCase):
                 done.set()
 
         sub = rospy.Subscriber(ns + "/scan_stats", ScanStats, on_stats, queue_size=10)
-        pub = rospy.Publisher(ns + ("/points" if ns else "/camera/depth/points"), PointCloud2,
-                              queue_size=1, latch=True)
+        pub = rospy.Publisher(ns + "/depth", Image, queue_size=1, latch=True)
         deadline = time.time() + 10.0
         while pub.get_num_connections() == 0 and time.time() < deadline:
             time.sleep(0.05)
@@ -151,45 +158,8 @@ class MapperPipelineTest(unittest.TestCase):
         self.assertIn(expected_reason, stats.union_status)
         return stats
 
-    def test_b_bad_input_is_skipped_and_leaves_the_map(self):
-        faces = getattr(self, "faces_after_playback", None)
-        base = 1500000000.0
-        nan = float("nan")
-        cases = [
-            (cloud(640 * 480, 1, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
-                   rospy.Time.from_sec(base + 1)), "not organized"),
-            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
-                   rospy.Time.from_sec(base + 2), PointField.FLOAT64), "not one float32"),
-            (cloud(320, 240, [(0.0, 0.0, 1.0)] * (320 * 240), OPTICAL_FRAME,
-                   rospy.Time.from_sec(base + 3)), "camera info"),
-            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), "nowhere_frame",
-                   rospy.Time.from_sec(base + 4)), "no transform"),
-            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
-                   rospy.Time.from_sec(base + 5)), "no transform"),  # no TF at that stamp
-            (cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), "nan_frame",
-                   rospy.Time.from_sec(base + 6)), "no transform"),  # TF refuses a NaN pose
-            (cloud(640, 480, [(nan, nan, nan)] * (640 * 480), "static_frame",
-                   rospy.Time.from_sec(base + 7)), "no valid depth pixel"),
-        ]
-        broadcaster = tf2_ros.StaticTransformBroadcaster()
-        transforms = []
-        for child, x in (("static_frame", 0.0), ("nan_frame", nan)):
-            t = TransformStamped()
-            t.header.frame_id = "world"
-            t.child_frame_id = child
-            t.transform.translation.x = x
-            t.transform.rotation.w = 1.0
-            transforms.append(t)
-        broadcaster.sendTransform(transforms)
-        time.sleep(1.0)
-        for msg, reason in cases:
-            stats = self.bad_frame(msg, reason)
-            if faces is not None:
-                self.assertEqual(stats.map_faces, faces, "the map is unchanged")
-
     def test_b2_no_camera_info_is_reported(self):
-        msg = cloud(640, 480, [(0.0, 0.0, 1.0)] * (640 * 480), OPTICAL_FRAME,
-                    rospy.Time.from_sec(1500000010.0))
+        msg = depth_image(640, 480, 1.0, OPTICAL_FRAME, rospy.Time.from_sec(1500000010.0))
         stats = self.bad_frame(msg, "no camera info", ns="/no_info")
         self.assertEqual(stats.map_faces, 0, "that mapper's map stays empty")
 

@@ -7,8 +7,15 @@
 #include <Eigen/Core>
 
 #include "polyhedral_exploration/core/pinhole_intrinsics.h"
+#include "polyhedral_exploration/core/value_check.h"
 
 namespace polyhedral_exploration {
+
+// Pixels: the largest side of a depth image or organized cloud any reader takes, well above depth
+// cameras' (640 to 2,000); larger headers are refused before anything is allocated.
+constexpr int kMaxDepthImageSide = 4096;
+// Counts per metre of 16-bit depth images: 1000 (millimetres, Kinect drivers), 5000 (TUM).
+const Range kDepthScaleRange = closedRange(1.0, 1e6);
 
 // A depth image: per pixel the depth along the optical axis (z of the camera optical frame), in
 // metres; NaN marks missing data. Row-major, width * height values.
@@ -39,23 +46,6 @@ struct CloudCheckConfig {
   // More than this share of off-ray points means the cloud and the intrinsics disagree.
   double max_off_ray_fraction = 0.01;
 };
-
-// Reads a TUM RGB-D depth PNG (16-bit grey, 0 = missing): depth_m = value / depth_scale, where
-// depth_scale is in counts per metre (5000 for TUM). Throws std::runtime_error with the file name
-// and the reason (missing, unreadable, not 16-bit grey, ...).
-DepthImage readTumDepthPng(const std::string& path, double depth_scale = 5000.0);
-
-// Writes a depth image as a 16-bit grey PNG (value = round(depth_m * depth_scale), 0 where
-// missing or out of range). Throws std::runtime_error with the path and reason.
-void writeTumDepthPng(const std::string& path, const DepthImage& depth,
-                      double depth_scale = 5000.0);
-
-// Reads an organized PCD file (ascii, binary or binary_compressed) with float fields x, y, z and
-// height > 1. Throws std::runtime_error with the file name and the reason.
-OrganizedCloud readOrganizedPcd(const std::string& path);
-
-// Writes an organized cloud as a binary PCD file (fields x y z, float32).
-void writeOrganizedPcd(const std::string& path, const OrganizedCloud& cloud);
 
 // Turns an organized cloud into a depth image: keeps each valid point's z; the points are later
 // re-projected onto their pixel rays, which makes every scan polyhedron star-shaped from the

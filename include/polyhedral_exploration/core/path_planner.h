@@ -107,6 +107,10 @@ struct PlannerNode {
 
 class PathPlanner {
  public:
+  // The largest grid of sample points (PlannerConfig::sample_spacing over the map's blocks) the
+  // planner lays out; a larger one is refused before any work.
+  static constexpr double kMaxGridPoints = 5e6;
+
   // Builds the tetrahedralization and the graph of `map` (copied: the map may change afterwards).
   // Throws std::invalid_argument for a bad config and std::runtime_error for a map with a block
   // that is not a closed polyhedron.

@@ -13,9 +13,14 @@ struct PinholeIntrinsics {
   double cx = 319.5;  // principal point column, pixels
   double cy = 239.5;  // principal point row, pixels
 
+  // Pixels: the longest focal length taken (a field of view of 0.4 deg across 640 px).
+  static constexpr double kMaxFocalLengthPx = 1e5;
+  // Degrees: the widest angle from the optical axis to an image edge (160 deg across).
+  static constexpr double kMaxHalfFieldOfViewDeg = 80.0;
+
   // Throws std::invalid_argument with a one-line reason unless the intrinsics are finite, the
-  // focal lengths positive and the principal point inside (a generous margin around) an image of
-  // the given size.
+  // focal lengths in (0, kMaxFocalLengthPx], the principal point inside (a generous margin
+  // around) an image of the given size, and the image within kMaxHalfFieldOfViewDeg of the axis.
   void validate(int image_width, int image_height) const;
 
   // The point at optical-axis depth depth_m on the ray through pixel (u, v), in the camera optical

@@ -17,6 +17,9 @@ struct ScanPreparationConfig {
   double frontier_distance =
       8.0;                  // metres; depth of re-projected missing data (thesis -f, Eq. 5.1)
   double min_depth = 0.05;  // metres; valid depths below this count as missing
+  // Metres; measured depths beyond this count as missing (a sensor's range; values farther off
+  // are a broken driver's, not geometry).
+  double max_depth = 20.0;
   // Pixels. A component of missing data (4-connected) this small, not touching the frame's
   // border, is a sensor dropout on a surface, not a view into the unknown: it is filled by
   // interpolating its border's depths instead of becoming a frontier. 0 turns filling off.

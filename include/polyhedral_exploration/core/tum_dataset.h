@@ -21,8 +21,10 @@ struct TumSequence {
 };
 
 // Reads depth.txt and groundtruth.txt of `folder` and gives every depth frame the ground-truth
-// pose nearest in time, if within max_offset_s (0.02 s, as the benchmark's associate.py). Throws
-// std::runtime_error with the file and reason.
+// pose nearest in time, if within max_offset_s (0.02 s, as the benchmark's associate.py). Every
+// timestamp must be a finite positive number, every pose finite with a unit quaternion, every
+// depth path relative and inside the folder (no ".."). Throws std::runtime_error naming the file,
+// the line and the reason.
 TumSequence readTumSequence(const std::string& folder, double max_offset_s = 0.02);
 
 }  // namespace polyhedral_exploration

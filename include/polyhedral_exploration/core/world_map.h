@@ -39,6 +39,7 @@
 
 #include "polyhedral_exploration/core/block_grid.h"
 #include "polyhedral_exploration/core/polyhedron.h"
+#include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
 
 namespace polyhedral_exploration {
@@ -139,6 +140,13 @@ struct WorldMapConfig {
   // 27, 81 mm) and shifted by half that: the failures come from near-coincident surfaces, which a
   // perturbation separates.
   int union_retries = 5;
+  // Metres: a scan with a vertex, or a sensor, farther than this from the world origin on any axis
+  // is refused (a broken pose or cloud, not geometry: the unions' predicates would crawl).
+  double max_coordinate = kDefaultMaxCoordinateM;
+  // Seconds: an integration (or news test) still running after this long is abandoned, the map
+  // left exactly as it was, and the frame reported as such; 0: no limit. Far above a keyframe's
+  // cost (docs/map.md), it only stops work that would otherwise hang the mapper.
+  double integration_timeout = 10.0;
   // Evaluation: measure how far each re-simplification after a union moved the observed surface
   // (IntegrationReport::simplification_*; build_map --measure-simplification). Slow (on the shipped
   // frames, ~4 s against ~1.5 s for all the unions); changes nothing; off in operation.
@@ -154,6 +162,7 @@ struct IntegrationReport {
   // rejected (the map is then unchanged).
   std::string status;
   bool keyframe = false;            // the scan was unioned
+  bool timed_out = false;           // abandoned at WorldMapConfig::integration_timeout
   int blocks_touched = 0;           // blocks the scan reaches
   int blocks_changed = 0;           // of them, blocks whose polyhedron changed
   int retries = 0;                  // unions redone with a perturbed scan
@@ -210,6 +219,10 @@ class WorldMap {
  public:
   explicit WorldMap(const WorldMapConfig& config = WorldMapConfig());
 
+  // A scan whose bounding box spans more blocks than this is refused before any work (a block size
+  // far too small for the sensor's range).
+  static constexpr int kMaxBlocksPerScan = 20000;
+
   // How integrate() decides that a scan comes from a new view.
   enum class ViewRule {
     kPose,     // the keyframe rule: keyframe_distance or keyframe_angle from every earlier view
@@ -219,7 +232,8 @@ class WorldMap {
 
   // Unions a closed, outward-oriented scan polyhedron (world frame) taken from sensor pose
   // T_world_sensor into the map (from a new view, by `rule`). Never throws for bad input: the
-  // report says why it was refused.
+  // report says why it was refused, and the map is then exactly as it was. Runs at most
+  // integration_timeout (the report says timed_out).
   IntegrationReport integrate(const Polyhedron& scan_world, const Eigen::Isometry3d& T_world_sensor,
                               ViewRule rule = ViewRule::kPose);
 
@@ -235,7 +249,7 @@ class WorldMap {
   static constexpr double kStandingStillShare = 0.1;
   // The share of `points_world` (measured surface points, world frame) that lie outside the map's
   // free space by more than change_tolerance: a point in no block counts as outside, one in a full
-  // block as inside. 0 for no points.
+  // block as inside. 0 for no points. Throws DeadlineExceeded past integration_timeout.
   double shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const;
 
   // Counts and memory only (cheap: no areas or volume).

@@ -18,6 +18,10 @@ struct MapperParameters {
   ScanToPolyhedronConfig scan;
   WorldMapConfig map;
   PlannerConfig planner;
+  // "depth": sensor_msgs/Image on `depth` (16UC1 mm or 32FC1 m, as a driver publishes it);
+  // "points": an organized sensor_msgs/PointCloud2 on `points` (depth_image_proc's, a stereo
+  // camera's).
+  std::string input = "depth";
   std::string world_frame = "world";  // frame of the map, the path and the markers
   bool use_tetra_planner = true;      // thesis -t: plan to the nearest frontier after every frame
   double tf_timeout_s = 1.0;          // how long a cloud may wait for its transform, seconds

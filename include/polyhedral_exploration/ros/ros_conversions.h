@@ -8,6 +8,7 @@
 #include <geometry_msgs/Transform.h>
 #include <nav_msgs/Path.h>
 #include <sensor_msgs/CameraInfo.h>
+#include <sensor_msgs/Image.h>
 #include <sensor_msgs/PointCloud2.h>
 #include <std_msgs/Header.h>
 #include <visualization_msgs/MarkerArray.h>
@@ -21,11 +22,16 @@
 
 namespace polyhedral_exploration {
 
-// An organized cloud (height > 1) with float32 fields x, y, z; NaN points are missing data.
+// An organized cloud (height > 1) with float32 fields x, y, z; NaN points are missing data. Every
+// size and offset is checked against the message's bytes (row padding is allowed).
 OrganizedCloud organizedCloudFromMsg(const sensor_msgs::PointCloud2& msg);
 
-// Pinhole intrinsics of a CameraInfo (K), checked against an image of width x height (the
-// cloud's; a CameraInfo of another size is refused).
+// A depth image: 16UC1 or mono16 (millimetres, 0 = missing) or 32FC1 (metres; NaN, 0 or negative
+// = missing), either byte order; step and data checked against width and height.
+DepthImage depthImageFromMsg(const sensor_msgs::Image& msg);
+
+// Pinhole intrinsics of a CameraInfo (K, which must be a finite pinhole matrix), checked against an
+// image of width x height (the frame's; a CameraInfo of another size is refused).
 PinholeIntrinsics intrinsicsFromMsg(const sensor_msgs::CameraInfo& msg, int width, int height);
 
 // A TF transform as an isometry; refuses non-finite values and a non-unit quaternion.

@@ -8,6 +8,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <exception>
+#include <new>
 #include <stdexcept>
 #include <string>
 #include <utility>
@@ -86,6 +87,17 @@ int parseCommandLine(int argc, char** argv, std::vector<option> options,
   return optind;
 }
 
+// Runs `check` (a config's validate(), ...) and turns the std::invalid_argument it throws into a
+// UsageError: a switch given out of range is a usage mistake.
+template <class Check>
+void checkAsUsage(Check&& check) {
+  try {
+    check();
+  } catch (const std::invalid_argument& error) {
+    throw UsageError(error.what());
+  }
+}
+
 // Runs a tool's body and turns what it throws into the tools' exit codes, with one line on stderr:
 // 2 for a usage error (with a hint to --help), 1 for anything else.
 template <class Body>
@@ -95,6 +107,9 @@ int runCommandLineTool(const char* program, Body&& body) {
   } catch (const UsageError& error) {
     std::fprintf(stderr, "%s: %s (see --help)\n", program, error.what());
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::fprintf(stderr, "%s: error: out of memory\n", program);
+    return 1;
   } catch (const std::exception& error) {
     std::fprintf(stderr, "%s: error: %s\n", program, error.what());
     return 1;
