@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # The ROS part of `make demo`: the shipped frames as a TUM bag, played lockstep through
-# mapper.launch (depth_image_proc + the mapper nodelet in one manager), the map saved through the
+# mapper.launch (the mapper nodelet on the depth images), the map saved through the
 # mapper's service, and an rviz screenshot (virtual screen unless DISPLAY is set).
 # Usage: ros_demo.sh DEVEL_DIR TUM_FOLDER OUT_DIR
 set -euo pipefail
@@ -25,7 +25,7 @@ deadline = time.time() + 30
 while not rosgraph.is_master_online():
     if time.time() > deadline: sys.exit("ros_demo: the ROS master did not start")
     time.sleep(0.2)'
-echo "== play_tum: lockstep through depth_image_proc/point_cloud_xyz and the mapper nodelet"
+echo "== play_tum: lockstep through the mapper nodelet"
 rosrun polyhedral_exploration play_tum "$out/fr1_xyz.bag" --stats "$out/ros_stats.jsonl" \
   --summary "$out/ros_summary.json" --save-map "$out/ros_map.ply"
 echo "== rviz_screenshot: the map as rviz shows it (obstacles white, frontiers red, the path)"

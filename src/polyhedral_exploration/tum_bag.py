@@ -25,7 +25,7 @@ TF_CHAIN = ["/world", "/kinect", "/openni_camera", "/openni_rgb_frame", OPTICAL_
 DEFAULT_INTRINSICS = (525.0, 525.0, 319.5, 239.5)
 
 
-MAX_IMAGE_SIDE = 4096  # pixels, as the C++ readers' kMaxDepthImageSide
+MAX_IMAGE_SIDE = 2048  # pixels, as the C++ readers' kMaxDepthImageSide
 
 
 def _open_image(path):

@@ -210,8 +210,8 @@ TEST(Fuzz, PngHeaderClaimingMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
   pe::PinholeIntrinsics k;
   pe::writeTumDepthPng(dir.path + "/seed.png", roomFrame(48, 36, &k));
   std::string bytes = fileBytes(dir.path + "/seed.png");
-  // IHDR: width and height at bytes 16 and 20, its CRC at 29; 4096 x 4096 with the right CRC.
-  const unsigned char side[4] = {0, 0, 0x10, 0};
+  // IHDR: width and height at bytes 16 and 20, its CRC at 29; 2048 x 2048 with the right CRC.
+  const unsigned char side[4] = {0, 0, 0x08, 0};
   for (int i = 0; i < 4; ++i) bytes[16 + i] = bytes[20 + i] = static_cast<char>(side[i]);
   const uint32_t crc = static_cast<uint32_t>(
       ::crc32(0, reinterpret_cast<const unsigned char*>(bytes.data()) + 12, 17));
@@ -221,7 +221,7 @@ TEST(Fuzz, PngHeaderClaimingMoreThanTheFileHoldsIsRefusedBeforeAllocating) {
   const size_t before = pe::testing::heapInUse();
   try {
     pe::readTumDepthPng(dir.path + "/huge.png");
-    FAIL() << "a 4096 x 4096 header over a few hundred bytes of data was read";
+    FAIL() << "a 2048 x 2048 header over a few hundred bytes of data was read";
   } catch (const std::runtime_error& error) {
     EXPECT_NE(std::string(error.what()).find("more than the file's"), std::string::npos)
         << error.what();

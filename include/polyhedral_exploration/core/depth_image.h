@@ -11,9 +11,10 @@
 
 namespace polyhedral_exploration {
 
-// Pixels: the largest side of a depth image or organized cloud any reader takes, well above depth
-// cameras' (640 to 2,000); larger headers are refused before anything is allocated.
-constexpr int kMaxDepthImageSide = 4096;
+// Pixels: the largest side of a depth image or organized cloud any reader takes, above depth
+// cameras' (512 to 1,944); larger headers are refused before anything is allocated. A scan takes
+// about 170 bytes a pixel (a 1920 x 1440 frame: 473 MB, 2.4 s), so at most ~0.7 GB.
+constexpr int kMaxDepthImageSide = 2048;
 // Counts per metre of 16-bit depth images: 1000 (millimetres, Kinect drivers), 5000 (TUM).
 const Range kDepthScaleRange = closedRange(1.0, 1e6);
 
