@@ -9,23 +9,24 @@ endif()
 add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
-  dynamic_reconfigure geometry_msgs message_generation nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
+  dynamic_reconfigure geometry_msgs message_generation nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
   tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(PNG REQUIRED)
+find_package(embree 3 REQUIRED)
 
 catkin_python_setup()
-add_message_files(FILES PolyhedralMap.msg ScanStats.msg)
-add_service_files(FILES LoadMap.srv SaveMap.srv)
-generate_messages(DEPENDENCIES geometry_msgs std_msgs)
+add_message_files(FILES LoopReady.msg PolyhedralMap.msg RobotStatus.msg ScanStats.msg)
+add_service_files(FILES LoadMap.srv MeasureMap.srv PlanPath.srv SaveMap.srv)
+generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/Mapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS
-    dynamic_reconfigure geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp sensor_msgs std_msgs std_srvs
+    dynamic_reconfigure geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
     tf2_ros visualization_msgs
   DEPENDS CGAL EIGEN3 PNG
 )
@@ -50,6 +51,7 @@ add_library(${PROJECT_NAME}_core
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
   src/core/map_io.cpp
+  src/core/map_measures.cpp
   src/core/mapping_pipeline.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
@@ -73,6 +75,17 @@ add_library(${PROJECT_NAME}_core
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen CGAL::CGAL PNG::PNG)
 set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# ---- simulation, ROS-free: scene meshes, a Kinect rendered by ray casting (Embree), a robot ------
+add_library(${PROJECT_NAME}_sim
+  src/core/sim/depth_camera.cpp
+  src/core/sim/holonomic_robot.cpp
+  src/core/sim/observability.cpp
+  src/core/sim/ray_caster.cpp
+  src/core/sim/scene_mesh.cpp
+)
+target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_core embree)
+set_target_properties(${PROJECT_NAME}_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # ---- command-line tools -----------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_tools STATIC
   src/tools/map_options.cpp src/tools/planner_options.cpp src/tools/scan_options.cpp)
@@ -88,6 +101,9 @@ target_link_libraries(build_map ${PROJECT_NAME}_tools)
 add_executable(plan_path src/tools/plan_path_main.cpp)
 target_link_libraries(plan_path ${PROJECT_NAME}_tools)
 
+add_executable(observable_surface src/tools/observable_surface_main.cpp)
+target_link_libraries(observable_surface ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
+
 # ---- ROS: the mapper nodelet (conversions, parameters, TF, publishing) -------------------------
 add_library(${PROJECT_NAME}_nodelets
   src/ros/mapper_nodelet.cpp src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp)
@@ -96,6 +112,12 @@ target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_tools ${ca
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp
   ${PROJECT_NAME}_gencfg)
 
+# ---- ROS: the simulator (a robot with a Kinect in a scene mesh, on simulated time) ------------
+add_executable(simulator src/ros/simulator_node.cpp)
+target_include_directories(simulator SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
+target_link_libraries(simulator ${PROJECT_NAME}_sim ${catkin_LIBRARIES})
+add_dependencies(simulator ${PROJECT_NAME}_generate_messages_cpp)
+
 # ---- benchmarks (not tests) ----------------------------------------------------------------------
 add_executable(reduction_bench bench/reduction_bench.cpp)
 target_link_libraries(reduction_bench ${PROJECT_NAME}_tools)
@@ -103,17 +125,19 @@ add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench ${PROJECT_NAME}_tools)
 
 # ---- install ------------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS build_map plan_path planner_bench reduction_bench scan_to_polyhedron
+install(TARGETS build_map observable_surface plan_path planner_bench reduction_bench
+  scan_to_polyhedron simulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/play_tum scripts/rviz_screenshot scripts/tum_to_bag
+catkin_install_python(PROGRAMS scripts/evaluate_map scripts/explore scripts/make_scene scripts/play_tum scripts/rviz_screenshot
+  scripts/tum_to_bag
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -------------------------------------------------------------------------------------
@@ -146,10 +170,12 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_block_grid.cpp
     test/core/test_world_map.cpp
     test/core/test_path_planner.cpp
+    test/core/test_sim.cpp
   )
-  target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_tools)
+  target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_tools)
   target_compile_definitions(test_core PRIVATE
     PE_TUM_DIR="${PE_TUM_DIR}"
+    PE_SCENES_DIR="${PE_REPO_ROOT}/../shared/data/scenes"
     PE_CONFIG_DIR="${PE_REPO_ROOT}/config"
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
     PE_PLAN_PATH="$<TARGET_FILE:plan_path>"
@@ -180,11 +206,19 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
   add_rostest(test/ros/rviz_screenshot.test ARGS tum_folder:=${PE_TUM_DIR}
     DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
-  # pytest: the Python readers of TUM folders and bags, tum_to_bag's all-or-nothing output.
+  # pytest: the Python readers of TUM folders and bags, tum_to_bag's all-or-nothing output, the
+  # exploration loop's logic, the evaluation's figures.
   catkin_run_tests_target(pytest python pytest-python.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml"
     DEPENDENCIES ${PROJECT_NAME}_generate_messages_py)
+  # pytest: explore_sim.launch run as a user runs it (its own master): a small room explored, and
+  # its bad arguments.
+  catkin_run_tests_target(pytest sim pytest-sim.xml
+    COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/sim --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-sim.xml"
+    DEPENDENCIES ${PROJECT_NAME}_generate_messages_py ${PROJECT_NAME}_nodelets simulator
+      observable_surface)
   roslaunch_add_file_check(launch/mapper.launch)
   roslaunch_add_file_check(launch/kinect.launch)
   roslaunch_add_file_check(launch/tum_bag.launch bag:=none.bag)
+  roslaunch_add_file_check(launch/explore_sim.launch scene:=none.ply bounds:=none)
 endif()

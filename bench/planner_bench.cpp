@@ -39,15 +39,15 @@ pe::WorldMap roomRow(int rooms, double block_grid_shift) {
   pe::WorldMapConfig config = pe::testing::unionEverythingConfig(4.0);
   config.block_grid_shift = block_grid_shift;
   pe::WorldMap map(config);
+  const Eigen::Isometry3d sensor = Eigen::Isometry3d::Identity();
   for (int i = 0; i < rooms; ++i) {
     const double x = 3.2 * i;
     const auto far = i + 1 == rooms ? pe::FaceType::kFrontierFar : pe::FaceType::kObstacle;
-    auto report =
-        map.integrate(box({x, 0, 0}, {x + 3, 3, 2.5}, far), Eigen::Isometry3d::Identity());
+    auto report = map.integrate(box({x, 0, 0}, {x + 3, 3, 2.5}, far), sensor);
     if (!report.ok) throw std::runtime_error("room union failed: " + report.status);
     if (i + 1 < rooms) {
-      report = map.integrate(box({x + 2.5, 1.1, 0}, {x + 3.7, 1.9, 2}, pe::FaceType::kObstacle),
-                             Eigen::Isometry3d::Identity());
+      report =
+          map.integrate(box({x + 2.5, 1.1, 0}, {x + 3.7, 1.9, 2}, pe::FaceType::kObstacle), sensor);
       if (!report.ok) throw std::runtime_error("door union failed: " + report.status);
     }
   }

@@ -11,6 +11,7 @@
   <arg name="world_frame" default="world"/>
   <arg name="manager" default="pe_manager"/>
   <arg name="load_map" default="" doc="a saved map to start from"/>
+  <arg name="extra_params" default="" doc="a parameter file loaded over config/mapper.yaml"/>
 
   <node pkg="nodelet" type="nodelet" name="$(arg manager)" args="manager" output="screen"/>
 
@@ -22,6 +23,7 @@
     <rosparam command="load" file="$(find polyhedral_exploration)/config/mapper.yaml"/>
     <param name="input" value="$(arg input)"/>
     <param name="use_tetra_planner" value="$(arg planner)"/>
+    <rosparam if="$(eval extra_params != '')" command="load" file="$(arg extra_params)"/>
     <param name="world_frame" value="$(arg world_frame)"/>
     <param name="load_map" value="$(arg load_map)"/>
   </node>

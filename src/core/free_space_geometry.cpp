@@ -37,7 +37,7 @@ struct FreeSpaceGeometry::BlockInside {
 };
 
 FreeSpaceGeometry::FreeSpaceGeometry(const WorldMap& map) : grid_(map.grid()) {
-  std::vector<Triangle> frontier_triangles;
+  std::vector<Triangle>& frontier_triangles = frontier_triangles_;
   for (const auto& entry : map.blocks()) {
     const SurfaceMesh& mesh = entry.second;
     for (auto f : mesh.faces()) {
@@ -55,10 +55,13 @@ FreeSpaceGeometry::FreeSpaceGeometry(const WorldMap& map) : grid_(map.grid()) {
   surface_triangles_.insert(surface_triangles_.end(), frontier_triangles.begin(),
                             frontier_triangles.end());
   obstacle_tree_.insert(obstacle_triangles_.begin(), obstacle_triangles_.end());
+  frontier_tree_.insert(frontier_triangles_.begin(), frontier_triangles_.end());
   surface_tree_.insert(surface_triangles_.begin(), surface_triangles_.end());
   obstacle_tree_.build();
+  frontier_tree_.build();
   surface_tree_.build();
   if (!obstacle_triangles_.empty()) obstacle_tree_.accelerate_distance_queries();
+  if (!frontier_triangles_.empty()) frontier_tree_.accelerate_distance_queries();
 }
 
 FreeSpaceGeometry::~FreeSpaceGeometry() = default;
@@ -77,8 +80,12 @@ bool FreeSpaceGeometry::segmentInside(const Eigen::Vector3d& a, const Eigen::Vec
 }
 
 bool FreeSpaceGeometry::segmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                     double clearance_m) const {
-  if (clearance_m <= 0.0 || obstacle_triangles_.empty()) return true;
+                                     double clearance_m, Faces faces) const {
+  const bool frontiers = faces == Faces::kFrontiers;
+  const Tree& tree = frontiers ? frontier_tree_ : obstacle_tree_;
+  if (clearance_m <= 0.0 || (frontiers ? frontier_triangles_ : obstacle_triangles_).empty()) {
+    return true;
+  }
   // Pieces of at most a few clearances, so that each piece's box holds only nearby faces.
   const double length = (b - a).norm();
   const int pieces = std::max(1, static_cast<int>(std::ceil(length / (4.0 * clearance_m))));
@@ -90,8 +97,8 @@ bool FreeSpaceGeometry::segmentClear(const Eigen::Vector3d& a, const Eigen::Vect
     const Eigen::Vector3d lo = p.cwiseMin(q).array() - clearance_m;
     const Eigen::Vector3d hi = p.cwiseMax(q).array() + clearance_m;
     nearby.clear();
-    obstacle_tree_.all_intersected_primitives(
-        CGAL::Bbox_3(lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()), std::back_inserter(nearby));
+    tree.all_intersected_primitives(CGAL::Bbox_3(lo.x(), lo.y(), lo.z(), hi.x(), hi.y(), hi.z()),
+                                    std::back_inserter(nearby));
     const Kernel::Segment_3 piece(toPoint(p), toPoint(q));
     for (const auto& id : nearby) {
       if (p == q
@@ -106,6 +113,11 @@ bool FreeSpaceGeometry::segmentClear(const Eigen::Vector3d& a, const Eigen::Vect
 double FreeSpaceGeometry::obstacleDistance(const Eigen::Vector3d& p) const {
   if (obstacle_triangles_.empty()) return std::numeric_limits<double>::infinity();
   return std::sqrt(obstacle_tree_.squared_distance(toPoint(p)));
+}
+
+double FreeSpaceGeometry::frontierDistance(const Eigen::Vector3d& p) const {
+  if (frontier_triangles_.empty()) return std::numeric_limits<double>::infinity();
+  return std::sqrt(frontier_tree_.squared_distance(toPoint(p)));
 }
 
 }  // namespace polyhedral_exploration

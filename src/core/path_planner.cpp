@@ -132,12 +132,18 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
           points.emplace_back(Kernel::Point_3(p.x(), p.y(), p.z()), kNotFrontier);
         continue;
       }
+      // A point a little farther inside than a path kept clear of the frontiers must stay
+      // (PlanRequest::frontier_clearance): thin free space (a view's edge) gets nodes there.
+      const Eigen::Vector3d clear_inside = centroid - normal * (kFrontierNodeDepthM / twice_area);
+      if (geometry_->isFree(clear_inside))
+        points.emplace_back(Kernel::Point_3(clear_inside.x(), clear_inside.y(), clear_inside.z()),
+                            kNotFrontier);
       if (twice_area / 2.0 < config_.min_frontier_area) continue;  // never a goal: no node
       const Eigen::Vector3d inside = centroid - normal * (config_.frontier_offset / twice_area);
       frontier_of[static_cast<uint32_t>(f)] = static_cast<int>(frontiers_.size());
       points.emplace_back(Kernel::Point_3(inside.x(), inside.y(), inside.z()),
                           static_cast<int>(frontiers_.size()));
-      frontiers_.push_back(Frontier{centroid, twice_area / 2.0, type});
+      frontiers_.push_back(Frontier{centroid, normal / twice_area, twice_area / 2.0, type});
     }
     for (const auto& face : frontier_of) {
       for (auto h :
@@ -236,40 +242,78 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
   targets_.resize(edges.size());
   std::vector<int> fill(offsets_.begin(), offsets_.end() - 1);
   for (const auto& e : edges) targets_[fill[e.first]++] = e.second;
-  edge_state_.assign(targets_.size(), EdgeState::kUnknown);
+  for (auto& states : edge_state_) states.assign(targets_.size(), EdgeState::kUnknown);
   node_clearance_.assign(nodes_.size(), std::numeric_limits<float>::quiet_NaN());
+  frontier_clearance_of_.assign(nodes_.size(), std::numeric_limits<float>::quiet_NaN());
   build_times_.graph_ms = clock.lapMs();
 }
 
 PathPlanner::~PathPlanner() = default;
 
-double PathPlanner::nodeClearance(int i) const {
+PathPlanner::Clearance PathPlanner::nodeClearance(int i) const {
   if (std::isnan(node_clearance_[i]))
     node_clearance_[i] = static_cast<float>(geometry_->obstacleDistance(nodes_[i].position));
-  return node_clearance_[i];
+  double frontiers = std::numeric_limits<double>::infinity();
+  if (frontier_clearance_ > 0.0 && i < cell_count_) {
+    if (std::isnan(frontier_clearance_of_[i]))
+      frontier_clearance_of_[i] =
+          static_cast<float>(geometry_->frontierDistance(nodes_[i].position));
+    frontiers = frontier_clearance_of_[i];
+  }
+  return Clearance{node_clearance_[i], frontiers};
 }
 
-bool PathPlanner::segmentUsable(const Eigen::Vector3d& a, double clearance_a,
-                                const Eigen::Vector3d& b, double clearance_b) const {
+PathPlanner::Clearance PathPlanner::clearanceAt(const Eigen::Vector3d& p) const {
+  return Clearance{geometry_->obstacleDistance(p), frontier_clearance_ > 0.0
+                                                       ? geometry_->frontierDistance(p)
+                                                       : std::numeric_limits<double>::infinity()};
+}
+
+bool PathPlanner::clear(const Clearance& c, bool of_frontiers) const {
+  return c.obstacles >= config_.robot_radius &&
+         (!of_frontiers || frontier_clearance_ <= 0.0 || c.frontiers >= frontier_clearance_);
+}
+
+bool PathPlanner::inBounds(const Frontier& frontier, const Eigen::AlignedBox3d& bounds) {
+  return bounds.isEmpty() ||
+         bounds.contains(frontier.centroid + PlanRequest::kBeyondFrontierM * frontier.normal);
+}
+
+bool PathPlanner::segmentUsable(const Eigen::Vector3d& a, const Clearance& clearance_a,
+                                const Eigen::Vector3d& b, const Clearance& clearance_b,
+                                bool of_frontiers) const {
   ++edges_checked_;
-  const double radius = config_.robot_radius;
-  if (clearance_a < radius || clearance_b < radius) return false;
+  if (!clear(clearance_a, of_frontiers) || !clear(clearance_b, of_frontiers)) return false;
   if (!geometry_->segmentInside(a, b)) return false;
-  // Distance to the obstacles is 1-Lipschitz: no point of the segment is nearer than this.
-  const double guaranteed = 0.5 * (clearance_a + clearance_b - (b - a).norm());
-  return guaranteed >= radius || geometry_->segmentClear(a, b, radius);
+  // Distances to faces are 1-Lipschitz: no point of the segment is nearer than this.
+  const double length = (b - a).norm();
+  auto keeps = [&](double from_a, double from_b, double clearance, FreeSpaceGeometry::Faces faces) {
+    return 0.5 * (from_a + from_b - length) >= clearance ||
+           geometry_->segmentClear(a, b, clearance, faces);
+  };
+  if (!keeps(clearance_a.obstacles, clearance_b.obstacles, config_.robot_radius,
+             FreeSpaceGeometry::Faces::kObstacles)) {
+    return false;
+  }
+  return !of_frontiers || frontier_clearance_ <= 0.0 ||
+         keeps(clearance_a.frontiers, clearance_b.frontiers, frontier_clearance_,
+               FreeSpaceGeometry::Faces::kFrontiers);
 }
 
 bool PathPlanner::edgeUsable(int from, int slot) const {
-  EdgeState& state = edge_state_[slot];
+  std::vector<EdgeState>& states = edge_state_[frontier_clearance_ > 0.0 ? 1 : 0];
+  EdgeState& state = states[slot];
   if (state == EdgeState::kUnknown) {
     const int to = targets_[slot];
+    // Between cells: clear of the frontiers too (with frontier_clearance); into a frontier's node
+    // (which lies beside its face): of the obstacles only.
+    const bool cells = from < cell_count_ && to < cell_count_;
     const bool usable = segmentUsable(nodes_[from].position, nodeClearance(from),
-                                      nodes_[to].position, nodeClearance(to));
+                                      nodes_[to].position, nodeClearance(to), cells);
     state = usable ? EdgeState::kUsable : EdgeState::kBlocked;
     // The reverse slot gets the same answer.
     for (int s = offsets_[to]; s < offsets_[to + 1]; ++s) {
-      if (targets_[s] == from) edge_state_[s] = state;
+      if (targets_[s] == from) states[s] = state;
     }
   }
   return state == EdgeState::kUsable;
@@ -283,11 +327,12 @@ std::vector<int> PathPlanner::usableNeighbours(int i) const {
   return result;
 }
 
-bool PathPlanner::isGoal(int i, const Eigen::Vector3d& start,
+bool PathPlanner::isGoal(int i, const Eigen::Vector3d& start, const Eigen::AlignedBox3d& bounds,
                          const std::vector<Eigen::Vector3d>& blacklist) const {
   if (i < cell_count_ || i >= nodeCount()) return false;
   const Frontier& frontier = frontiers_[i - cell_count_];
   if (frontier.area_m2 < config_.min_frontier_area) return false;
+  if (!inBounds(frontier, bounds)) return false;
   if ((frontier.centroid - start).norm() < config_.min_goal_distance) return false;
   for (const auto& p : blacklist) {
     if ((frontier.centroid - p).norm() <= config_.blacklist_radius) return false;
@@ -297,8 +342,8 @@ bool PathPlanner::isGoal(int i, const Eigen::Vector3d& start,
 
 std::vector<int> PathPlanner::linkedNodes(const Eigen::Vector3d& p) const {
   std::vector<int> links;
-  const double clearance = geometry_->obstacleDistance(p);
-  if (!geometry_->isFree(p) || clearance < config_.robot_radius) return links;
+  const Clearance clearance = clearanceAt(p);
+  if (!geometry_->isFree(p) || !clear(clearance, true)) return links;
   std::vector<std::pair<double, int>> nearest;
   nearest.reserve(nodes_.size());
   for (int i = 0; i < nodeCount(); ++i)
@@ -307,20 +352,33 @@ std::vector<int> PathPlanner::linkedNodes(const Eigen::Vector3d& p) const {
   std::partial_sort(nearest.begin(), nearest.begin() + candidates, nearest.end());
   for (size_t k = 0; k < candidates && links.size() < static_cast<size_t>(kLinks); ++k) {
     const int i = nearest[k].second;
-    if (segmentUsable(p, clearance, nodes_[i].position, nodeClearance(i))) links.push_back(i);
+    if (i >= cell_count_) continue;  // frontier nodes: goals only
+    if (segmentUsable(p, clearance, nodes_[i].position, nodeClearance(i), true)) {
+      links.push_back(i);
+    }
   }
   return links;
 }
 
-std::vector<Eigen::Vector3d> PathPlanner::shortcut(const std::vector<Eigen::Vector3d>& path) const {
+std::vector<Eigen::Vector3d> PathPlanner::shortcut(const std::vector<Eigen::Vector3d>& path,
+                                                   bool ends_at_frontier) const {
   if (path.size() <= 2) return path;
-  std::vector<double> clearance(path.size());
-  for (size_t i = 0; i < path.size(); ++i) clearance[i] = geometry_->obstacleDistance(path[i]);
+  std::vector<Clearance> clearance(path.size());
+  for (size_t i = 0; i < path.size(); ++i) clearance[i] = clearanceAt(path[i]);
+  // A segment into a frontier's node keeps clear of the obstacles only, as its graph edge did
+  // (and, clear of the frontiers, is that edge alone).
+  auto usable = [&](size_t i, size_t j) {
+    if (ends_at_frontier && j + 1 == path.size()) {
+      return (frontier_clearance_ <= 0.0 || j == i + 1) &&
+             segmentUsable(path[i], clearance[i], path[j], clearance[j], false);
+    }
+    return segmentUsable(path[i], clearance[i], path[j], clearance[j], true);
+  };
   std::vector<Eigen::Vector3d> result{path.front()};
   size_t i = 0;
   while (i + 1 < path.size()) {
     size_t j = path.size() - 1;
-    while (j > i + 1 && !segmentUsable(path[i], clearance[i], path[j], clearance[j])) --j;
+    while (j > i + 1 && !usable(i, j)) --j;
     result.push_back(path[j]);
     i = j;
   }
@@ -334,6 +392,12 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
   PlanResult result;
   StageClock clock;
   edges_checked_ = 0;
+  requireInRange("frontier_clearance", request.frontier_clearance, closedRange(0.0, 5.0), "m");
+  frontier_clearance_ = request.frontier_clearance;
+  if (frontier_clearance_ != edge_state_frontier_clearance_) {  // another clearance: edges anew
+    edge_state_[1].assign(targets_.size(), EdgeState::kUnknown);
+    edge_state_frontier_clearance_ = frontier_clearance_;
+  }
   const int n = nodeCount();
   const int source = n, target = n + 1;  // virtual nodes: the start, the point goal
 
@@ -348,7 +412,7 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
     std::partial_sort(nearest.begin(), nearest.begin() + candidates, nearest.end());
     for (size_t k = 0; k < candidates && start_links.empty(); ++k) {
       const int i = nearest[k].second;
-      if (nodeClearance(i) >= config_.robot_radius && geometry_->isFree(nodes_[i].position))
+      if (clear(nodeClearance(i), true) && geometry_->isFree(nodes_[i].position))
         start_links.push_back(i);
     }
     if (start_links.empty()) {
@@ -409,7 +473,7 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
     if (closed[u]) continue;
     closed[u] = 1;
     ++result.expanded;
-    if (u == target || (!request.has_goal && isGoal(u, start, request.blacklist))) {
+    if (u == target || (!request.has_goal && isGoal(u, start, request.bounds, request.blacklist))) {
       reached = u;
       break;
     }
@@ -417,6 +481,7 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
       for (int v : start_links) relax(source, v);
       continue;
     }
+    if (frontier_clearance_ > 0.0 && u >= cell_count_ && u < n) continue;  // a path's end only
     for (int s = offsets_[u]; s < offsets_[u + 1]; ++s) {
       const int v = targets_[s];
       if (!closed[v] && edgeUsable(u, s)) relax(u, v);
@@ -425,6 +490,17 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
   }
   result.times.search_ms = clock.lapMs();
   result.edges_checked = edges_checked_;
+  for (int i = cell_count_; i < n; ++i) {  // what the frontier goals were, for the caller
+    const Frontier& frontier = frontiers_[i - cell_count_];
+    if (frontier.area_m2 < config_.min_frontier_area) continue;
+    if (!inBounds(frontier, request.bounds)) continue;
+    ++result.frontiers_in_bounds;
+    const bool blacklisted = std::any_of(
+        request.blacklist.begin(), request.blacklist.end(),
+        [&](const auto& p) { return (frontier.centroid - p).norm() <= config_.blacklist_radius; });
+    result.frontiers_blacklisted += blacklisted ? 1 : 0;
+    result.frontiers_unreached += !blacklisted && !closed[i] ? 1 : 0;
+  }
   if (reached < 0) {
     result.message += std::string(result.message.empty() ? "" : "; ") +
                       (request.has_goal ? "the goal is not reachable" : "no reachable frontier");
@@ -442,10 +518,11 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
     const Frontier& frontier = frontiers_[reached - cell_count_];
     result.goal_type = "frontier";
     result.frontier_centroid = frontier.centroid;
+    result.frontier_normal = frontier.normal;
     result.frontier_area_m2 = frontier.area_m2;
     result.frontier_type = frontier.type;
   }
-  result.path = config_.shortcut ? shortcut(result.raw_path) : result.raw_path;
+  result.path = config_.shortcut ? shortcut(result.raw_path, !request.has_goal) : result.raw_path;
   result.length_m = pathLength(result.path);
   result.edges_checked = edges_checked_;
   result.times.shortcut_ms = clock.lapMs();

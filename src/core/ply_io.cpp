@@ -241,7 +241,8 @@ void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron, P
   file.commit();
 }
 
-Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras* extras) {
+Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras* extras,
+                             PlyPolygons polygons) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw plyError(path, std::strerror(errno));
   in.seekg(0, std::ios::end);
@@ -358,7 +359,9 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras
       }
       if (is_face && indices < 0) throw std::runtime_error("face lacks vertex_indices");
       types_seen = types_seen || (is_face && type >= 0);
+      std::vector<int> polygon;  // the corners of the face being read
       for (size_t i = 0; i < element.count; ++i) {
+        polygon.clear();
         Eigen::Vector3d point = Eigen::Vector3d::Zero();
         std::array<int, 3> face{-1, -1, -1};
         FaceType face_type = FaceType::kObstacle;
@@ -366,22 +369,25 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras
           const Property& property = element.properties[p];
           if (property.is_list) {
             const double count = reader.read(property.count_type);
-            if (static_cast<int>(p) == indices && count != 3) {
+            const bool corners = static_cast<int>(p) == indices;
+            if (corners && count != 3 && !(polygons == PlyPolygons::kFanTriangulate && count > 3)) {
               throw std::runtime_error("face " + std::to_string(i) + " is not a triangle");
             }
             if (!(count >= 0 && count <= kMaxPlyListLength)) {
               throw std::runtime_error(element.name + " " + std::to_string(i) + " has a list of " +
                                        std::to_string(count) + " values");
             }
+            polygon.clear();
             for (int c = 0; c < static_cast<int>(count); ++c) {
               const double value = reader.read(property.type);
-              if (static_cast<int>(p) != indices) continue;
+              if (!corners) continue;
               if (!(value >= 0 && value < 2147483647.0 && value == std::floor(value))) {
                 throw std::runtime_error("face " + std::to_string(i) + " has a vertex index " +
                                          std::to_string(value));
               }
-              face[c] = static_cast<int>(value);
+              polygon.push_back(static_cast<int>(value));
             }
+            if (corners) face = {polygon[0], polygon[1], polygon[2]};
             continue;
           }
           const double value = reader.read(property.type);
@@ -412,6 +418,10 @@ Polyhedron readPolyhedronPly(const std::string& path, bool* has_types, PlyExtras
         if (is_face) {
           polyhedron.faces.push_back(face);
           polyhedron.face_types.push_back(face_type);
+          for (size_t k = 3; k < polygon.size(); ++k) {  // the rest of a polygon's fan
+            polyhedron.faces.push_back({polygon[0], polygon[k - 1], polygon[k]});
+            polyhedron.face_types.push_back(face_type);
+          }
         }
       }
     }

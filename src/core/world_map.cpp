@@ -1310,6 +1310,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
 void WorldMap::storeBlock(const BlockKey& key, const SurfaceMesh& block) {
   blocks_[key] = toSurfaceMesh(toPolyhedron(block));
   indices_.erase(key);
+  revisions_[key] = ++revision_;
 }
 
 int WorldMap::weldBlocks() {

@@ -21,11 +21,14 @@
 
 #include "polyhedral_exploration/LoadMap.h"
 #include "polyhedral_exploration/MapperConfig.h"
+#include "polyhedral_exploration/MeasureMap.h"
+#include "polyhedral_exploration/PlanPath.h"
 #include "polyhedral_exploration/PolyhedralMap.h"
 #include "polyhedral_exploration/SaveMap.h"
 #include "polyhedral_exploration/ScanStats.h"
 #include "polyhedral_exploration/core/frame_memory.h"
 #include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/map_measures.h"
 #include "polyhedral_exploration/core/mapping_pipeline.h"
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/stage_clock.h"
@@ -63,6 +66,8 @@ class MapperNodelet : public nodelet::Nodelet {
     save_service_ = private_nh.advertiseService("save_map", &MapperNodelet::saveMap, this);
     load_service_ = private_nh.advertiseService("load_map", &MapperNodelet::loadMapService, this);
     reset_service_ = private_nh.advertiseService("reset", &MapperNodelet::reset, this);
+    plan_service_ = private_nh.advertiseService("plan_path", &MapperNodelet::planPath, this);
+    measure_service_ = private_nh.advertiseService("measure", &MapperNodelet::measure, this);
 
     reconfigure_server_ = std::make_unique<dynamic_reconfigure::Server<MapperConfig>>(private_nh);
     reconfigure_server_->setCallback(
@@ -202,15 +207,21 @@ class MapperNodelet : public nodelet::Nodelet {
     return intrinsicsFromMsg(*context.camera_info, width, height);
   }
 
-  // world <- the frame's optical frame at its stamp, waiting at most tf_timeout: the transform of
-  // a bag's or a driver's frame may arrive just after it. Runs without the mapper's lock.
+  // world <- the frame's optical frame at its stamp, waiting at most tf_timeout wall seconds: the
+  // transform of a bag's or a driver's frame may arrive just after it. (A wait in ROS time would
+  // never end under a simulator that holds its clock until this frame is reported.) Runs without
+  // the mapper's lock.
   Eigen::Isometry3d cameraPose(const FrameContext& context, const std_msgs::Header& header) {
     const std::string frame = stripLeadingSlash(header.frame_id);
     std::string why;
-    if (!tf_buffer_->canTransform(context.world_frame, frame, header.stamp,
-                                  ros::Duration(context.tf_timeout_s), &why)) {
-      throw std::runtime_error("no transform " + context.world_frame + " <- " + frame +
-                               " at the frame's stamp: " + why);
+    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(context.tf_timeout_s);
+    while (!tf_buffer_->canTransform(context.world_frame, frame, header.stamp, &why)) {
+      if (ros::WallTime::now() >= deadline || !ros::ok()) {
+        throw std::runtime_error("no transform " + context.world_frame + " <- " + frame +
+                                 " at the frame's stamp: " + why);
+      }
+      why.clear();
+      ros::WallDuration(0.002).sleep();
     }
     return isometryFromMsg(
         tf_buffer_->lookupTransform(context.world_frame, frame, header.stamp).transform);
@@ -312,14 +323,81 @@ class MapperNodelet : public nodelet::Nodelet {
   bool loadMapService(LoadMap::Request& request, LoadMap::Response& response) {
     return answerMapService(response, "loaded " + request.path, [&] {
       pipeline_->map() = loadMap(request.path, params_.map);
+      measure_cache_ = MeasureCache();
       planner_.reset();
       publishMap(std_msgs::Header());
     });
   }
 
+  // ~plan_path: a path on the current map (the exploration loop asks; see srv/PlanPath.srv).
+  bool planPath(PlanPath::Request& request, PlanPath::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    StageClock clock;
+    try {
+      PlanRequest plan;
+      plan.start = pointFromMsg(request.start);
+      plan.has_goal = request.to_goal;
+      if (request.to_goal) plan.goal = pointFromMsg(request.goal);
+      plan.bounds = boundsFromMsg(request.bounds);
+      for (const auto& p : request.blacklist) plan.blacklist.push_back(pointFromMsg(p));
+      plan.frontier_clearance = request.frontier_clearance;
+      if (pipeline_->map().empty()) throw std::invalid_argument("the map is empty");
+      if (!planner_) planner_ = std::make_unique<PathPlanner>(pipeline_->map(), params_.planner);
+      const PlanResult result = planner_->plan(plan);
+      std_msgs::Header header;
+      header.stamp = ros::Time::now();
+      header.frame_id = params_.world_frame;
+      response.success = true;
+      response.goal_type = result.goal_type;
+      response.message = result.message;
+      response.path = pathToMsg(result.path, header);
+      response.length_m = result.length_m;
+      response.frontier_centroid.x = result.frontier_centroid.x();
+      response.frontier_centroid.y = result.frontier_centroid.y();
+      response.frontier_centroid.z = result.frontier_centroid.z();
+      response.frontier_normal.x = result.frontier_normal.x();
+      response.frontier_normal.y = result.frontier_normal.y();
+      response.frontier_normal.z = result.frontier_normal.z();
+      response.frontier_area_m2 = result.frontier_area_m2;
+      response.frontiers_in_bounds = result.frontiers_in_bounds;
+      response.frontiers_blacklisted = result.frontiers_blacklisted;
+      response.frontiers_unreached = result.frontiers_unreached;
+      path_pub_.publish(response.path);
+      path_marker_pub_.publish(pathMarker(result.path, header));
+    } catch (const std::exception& error) {
+      planner_.reset();
+      response.success = false;
+      response.message = error.what();
+    }
+    response.plan_ms = clock.lapMs();
+    return true;
+  }
+
+  // ~measure: the map's free volume and surface areas within the bounds.
+  bool measure(MeasureMap::Request& request, MeasureMap::Response& response) {
+    std::lock_guard<std::mutex> lock(mutex_);
+    try {
+      const MeasuresWithin within =
+          measureWithin(pipeline_->map(), boundsFromMsg(request.bounds), &measure_cache_);
+      const MapStats size = pipeline_->map().size();
+      response.success = true;
+      response.volume_m3 = within.volume_m3;
+      response.obstacle_area_m2 = within.obstacle_area_m2;
+      response.frontier_area_m2 = within.frontier_area_m2;
+      response.map_faces = size.faces;
+      response.map_bytes = size.bytes;
+      response.keyframes = pipeline_->map().keyframes().size();
+    } catch (const std::exception& error) {
+      response.success = false;
+      response.message = error.what();
+    }
+    return true;
+  }
+
   bool reset(std_srvs::Trigger::Request&, std_srvs::Trigger::Response& response) {
     std::lock_guard<std::mutex> lock(mutex_);
     pipeline_->map() = WorldMap(params_.map);
+    measure_cache_ = MeasureCache();
     planner_.reset();
     publishMap(std_msgs::Header());
     response.success = true;
@@ -335,9 +413,10 @@ class MapperNodelet : public nodelet::Nodelet {
   ros::Subscriber frame_sub_, info_sub_;
   ros::Publisher map_markers_pub_, frontiers_pub_, path_pub_, path_marker_pub_, map_pub_,
       stats_pub_;
-  ros::ServiceServer save_service_, load_service_, reset_service_;
+  ros::ServiceServer save_service_, load_service_, reset_service_, plan_service_, measure_service_;
   std::unique_ptr<dynamic_reconfigure::Server<MapperConfig>> reconfigure_server_;
   sensor_msgs::CameraInfoConstPtr camera_info_;
+  MeasureCache measure_cache_;  // ~measure's per-block results, by block revision
   uint32_t frames_ = 0;
   std::mutex mutex_;  // callbacks run on the manager's thread pool
 };

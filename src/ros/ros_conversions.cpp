@@ -6,6 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
+#include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
 
 namespace polyhedral_exploration {
@@ -203,6 +204,33 @@ Eigen::Isometry3d isometryFromMsg(const geometry_msgs::Transform& msg) {
   T.linear() = q.normalized().toRotationMatrix();
   T.translation() = t;
   return T;
+}
+
+Eigen::Vector3d pointFromMsg(const geometry_msgs::Point& msg) {
+  const Eigen::Vector3d p(msg.x, msg.y, msg.z);
+  if (!p.allFinite() || p.cwiseAbs().maxCoeff() > kDefaultMaxCoordinateM) {
+    throw std::invalid_argument("the point (" + std::to_string(msg.x) + ", " +
+                                std::to_string(msg.y) + ", " + std::to_string(msg.z) +
+                                ") is not finite or lies beyond max_coordinate");
+  }
+  return p;
+}
+
+Eigen::AlignedBox3d boundsFromMsg(const std::vector<double>& values) {
+  Eigen::AlignedBox3d box;
+  if (values.empty()) return box;
+  if (values.size() != 6) {
+    throw std::invalid_argument("bounds need 6 numbers (xmin ymin zmin xmax ymax zmax), got " +
+                                std::to_string(values.size()));
+  }
+  for (double v : values) {
+    if (!std::isfinite(v)) throw std::invalid_argument("the bounds are not finite");
+  }
+  const Eigen::Vector3d lo(values[0], values[1], values[2]), hi(values[3], values[4], values[5]);
+  if (!(lo.array() < hi.array()).all()) {
+    throw std::invalid_argument("the bounds are empty: every minimum must lie below its maximum");
+  }
+  return Eigen::AlignedBox3d(lo, hi);
 }
 
 std::string stripLeadingSlash(const std::string& frame_id) {

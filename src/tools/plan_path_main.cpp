@@ -14,6 +14,7 @@
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
 #include "polyhedral_exploration/tools/json_writer.h"
 #include "polyhedral_exploration/tools/planner_options.h"
@@ -32,13 +33,15 @@ enum Option {
   kBlacklist,
   kNoHeuristic,
   kOutput,
-  kPolyline
+  kPolyline,
+  kFrontierClearance
 };
 
 struct Arguments {
   std::string map_path, output_path, polyline_path;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   bool has_start = false, from_last_keyframe = false, has_goal = false, euclidean_heuristic = true;
+  double frontier_clearance = 0.0;  // metres
   Eigen::Vector3d goal = Eigen::Vector3d::Zero();
   std::vector<Eigen::Vector3d> blacklist;
   pe::PlannerConfig planner;
@@ -57,6 +60,8 @@ void printHelp() {
                "  --goal \"x y z\"            plan to this point instead of a frontier\n"
                "  --blacklist \"x y z\"       a frontier found unreachable before (repeatable)\n"
                "  --no-heuristic            point goals: h = 0 instead of the Euclidean distance\n"
+               "  --frontier-clearance M    keep M metres from frontier faces too (the unknown\n"
+               "                            may hold obstacles): paths a robot follows\n"
                "  --output FILE.json        the result (path, length, goal, stage times)\n"
                "  --polyline FILE.ply|.obj  the path as a polyline to view\n\n"
             << pe::plannerOptionsHelp()
@@ -79,14 +84,16 @@ Eigen::Vector3d parsePoint(const std::string& option, const char* text) {
 
 Arguments parseArguments(int argc, char** argv) {
   Arguments args;
-  std::vector<option> options = {{"map", required_argument, nullptr, kMap},
-                                 {"start", required_argument, nullptr, kStart},
-                                 {"from-last-keyframe", no_argument, nullptr, kFromLastKeyframe},
-                                 {"goal", required_argument, nullptr, kGoal},
-                                 {"blacklist", required_argument, nullptr, kBlacklist},
-                                 {"no-heuristic", no_argument, nullptr, kNoHeuristic},
-                                 {"output", required_argument, nullptr, kOutput},
-                                 {"polyline", required_argument, nullptr, kPolyline}};
+  std::vector<option> options = {
+      {"map", required_argument, nullptr, kMap},
+      {"start", required_argument, nullptr, kStart},
+      {"from-last-keyframe", no_argument, nullptr, kFromLastKeyframe},
+      {"goal", required_argument, nullptr, kGoal},
+      {"blacklist", required_argument, nullptr, kBlacklist},
+      {"no-heuristic", no_argument, nullptr, kNoHeuristic},
+      {"output", required_argument, nullptr, kOutput},
+      {"polyline", required_argument, nullptr, kPolyline},
+      {"frontier-clearance", required_argument, nullptr, kFrontierClearance}};
   pe::appendPlannerLongOptions(&options);
   auto apply = [&](int code, const char* value) {
     if (pe::applyPlannerOption(code, value, &args.planner)) return true;
@@ -117,6 +124,9 @@ Arguments parseArguments(int argc, char** argv) {
       case kPolyline:
         args.polyline_path = value;
         return true;
+      case kFrontierClearance:
+        args.frontier_clearance = pe::parseDoubleOption("--frontier-clearance", value);
+        return true;
       default:
         return false;
     }
@@ -127,11 +137,11 @@ Arguments parseArguments(int argc, char** argv) {
   if (args.map_path.empty()) throw pe::UsageError("--map is required");
   if (args.has_start == args.from_last_keyframe)
     throw pe::UsageError("give one of --start and --from-last-keyframe");
-  try {
+  pe::checkAsUsage([&] {
     args.planner.validate();
-  } catch (const std::invalid_argument& error) {
-    throw pe::UsageError(error.what());
-  }
+    pe::requireInRange("--frontier-clearance", args.frontier_clearance, pe::closedRange(0.0, 5.0),
+                       "m");
+  });
   return args;
 }
 
@@ -178,6 +188,7 @@ int run(const Arguments& args) {
   request.goal = args.goal;
   request.euclidean_heuristic = args.euclidean_heuristic;
   request.blacklist = args.blacklist;
+  request.frontier_clearance = args.frontier_clearance;
   const pe::PlanResult result = planner.plan(request);
   const pe::PlannerBuildTimes& build = planner.buildTimes();
   const pe::PlanTimes& times = result.times;

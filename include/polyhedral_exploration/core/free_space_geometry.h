@@ -33,12 +33,19 @@ class FreeSpaceGeometry {
   // space continues through them), so with a free end it lies in free space.
   bool segmentInside(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
-  // Every point of the segment is at least `clearance_m` from every obstacle face (exact
+  // Which faces a clearance keeps away from: the obstacles (observed surface) or the frontiers
+  // (where the known free space ends: the unknown beyond may hold obstacles too).
+  enum class Faces { kObstacles, kFrontiers };
+
+  // Every point of the segment is at least `clearance_m` from every face of the kind (exact
   // segment-triangle distances against the faces near the segment).
-  bool segmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance_m) const;
+  bool segmentClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b, double clearance_m,
+                    Faces faces = Faces::kObstacles) const;
 
   // Distance (m) from p to the nearest obstacle face; infinity when the map has none.
   double obstacleDistance(const Eigen::Vector3d& p) const;
+  // Distance (m) from p to the nearest frontier face; infinity when the map has none.
+  double frontierDistance(const Eigen::Vector3d& p) const;
 
   int obstacleFaces() const { return static_cast<int>(obstacle_triangles_.size()); }
 
@@ -50,8 +57,9 @@ class FreeSpaceGeometry {
 
   BlockGrid grid_;
   std::vector<Triangle> obstacle_triangles_;  // obstacle faces
+  std::vector<Triangle> frontier_triangles_;  // frontier faces
   std::vector<Triangle> surface_triangles_;   // obstacle and frontier faces
-  Tree obstacle_tree_, surface_tree_;
+  Tree obstacle_tree_, frontier_tree_, surface_tree_;
   std::map<BlockKey, std::unique_ptr<BlockInside>> blocks_;
 };
 

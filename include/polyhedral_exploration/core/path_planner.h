@@ -61,6 +61,16 @@ struct PlanRequest {
   bool euclidean_heuristic = true;
   // Frontiers found unreachable before (their centroids).
   std::vector<Eigen::Vector3d> blacklist;
+  // The exploration bounds (world frame, metres): a frontier face is a goal only when the unknown
+  // just beyond it (kBeyondFrontierM along its normal from its centroid) lies inside. Empty (the
+  // default): no bounds.
+  Eigen::AlignedBox3d bounds;
+  static constexpr double kBeyondFrontierM = 0.1;
+  // Metres to keep from frontier faces too, besides robot_radius from obstacles: the unknown
+  // beyond a frontier may hold obstacles the sensor has not seen (for the paths a robot follows).
+  // Frontier nodes then end a path only: the last edge, into the goal frontier's node, keeps clear
+  // of the obstacles alone. 0: the thesis's clearance from observed obstacles alone.
+  double frontier_clearance = 0.0;
 };
 
 // Building the planner, once per map (milliseconds).
@@ -90,10 +100,18 @@ struct PlanResult {
   double raw_length_m = 0.0;              // of `raw_path` (the search's cost)
   bool start_moved = false;  // the start was not in free space with clearance: path.front() is the
                              // nearest node that is
-  // The frontier face reached (goal_type "frontier").
+  // The frontier face reached (goal_type "frontier"): its centroid and unit normal (pointing into
+  // the unknown).
   Eigen::Vector3d frontier_centroid = Eigen::Vector3d::Zero();
+  Eigen::Vector3d frontier_normal = Eigen::Vector3d::Zero();
   double frontier_area_m2 = 0.0;
   FaceType frontier_type = FaceType::kFrontierFar;
+  // The frontier faces that could be goals by size and bounds (min_frontier_area, within
+  // PlanRequest::bounds), and of them those near a blacklisted point and those the search did not
+  // reach (with goal_type "none": unreachable with robot_radius clearance).
+  int frontiers_in_bounds = 0;
+  int frontiers_blacklisted = 0;
+  int frontiers_unreached = 0;
   int expanded = 0;       // nodes taken off the open list
   int edges_checked = 0;  // edge segments tested against the map during this plan
   PlanTimes times;
@@ -110,6 +128,10 @@ class PathPlanner {
   // The largest grid of sample points (PlannerConfig::sample_spacing over the map's blocks) the
   // planner lays out; a larger one is refused before any work.
   static constexpr double kMaxGridPoints = 5e6;
+  // Metres inside free space from every frontier face where the triangulation gets a point (a
+  // cell corner), so that paths kept clear of the frontiers (PlanRequest::frontier_clearance, up
+  // to about this) find nodes in thin free space.
+  static constexpr double kFrontierNodeDepthM = 0.15;
 
   // Builds the tetrahedralization and the graph of `map` (copied: the map may change afterwards).
   // Throws std::invalid_argument for a bad config and std::runtime_error for a map with a block
@@ -142,19 +164,34 @@ class PathPlanner {
  private:
   struct Frontier {
     Eigen::Vector3d centroid;
+    Eigen::Vector3d normal;  // unit, outward: into the unknown
     double area_m2;
     FaceType type;
   };
+  // Whether the frontier may be a goal within `bounds` (PlanRequest::bounds).
+  static bool inBounds(const Frontier& frontier, const Eigen::AlignedBox3d& bounds);
   enum class EdgeState : uint8_t { kUnknown, kUsable, kBlocked };
 
-  // Whether frontier node i may end a search from `start` (area, distance, blacklist).
-  bool isGoal(int i, const Eigen::Vector3d& start,
+  // Whether frontier node i may end a search from `start` (area, bounds, distance, blacklist).
+  bool isGoal(int i, const Eigen::Vector3d& start, const Eigen::AlignedBox3d& bounds,
               const std::vector<Eigen::Vector3d>& blacklist) const;
   bool edgeUsable(int from, int slot) const;
-  bool segmentUsable(const Eigen::Vector3d& a, double clearance_a, const Eigen::Vector3d& b,
-                     double clearance_b) const;
-  double nodeClearance(int i) const;
-  std::vector<Eigen::Vector3d> shortcut(const std::vector<Eigen::Vector3d>& path) const;
+  // A point's distances to the obstacle faces and (when they are kept clear of) the frontiers.
+  struct Clearance {
+    double obstacles;
+    double frontiers;
+  };
+  Clearance clearanceAt(const Eigen::Vector3d& p) const;
+  Clearance nodeClearance(int i) const;
+  bool clear(const Clearance& c, bool of_frontiers) const;
+  // The segment lies in free space and keeps robot_radius from the obstacles and, with
+  // `of_frontiers`, frontier_clearance from the frontiers.
+  bool segmentUsable(const Eigen::Vector3d& a, const Clearance& clearance_a,
+                     const Eigen::Vector3d& b, const Clearance& clearance_b,
+                     bool of_frontiers) const;
+  // `ends_at_frontier`: the path's last point is a frontier's node.
+  std::vector<Eigen::Vector3d> shortcut(const std::vector<Eigen::Vector3d>& path,
+                                        bool ends_at_frontier) const;
 
   PlannerConfig config_;
   std::unique_ptr<FreeSpaceGeometry> geometry_;
@@ -163,8 +200,13 @@ class PathPlanner {
   int cell_count_ = 0;
   // Adjacency (CSR): neighbours of node i are targets_[offsets_[i] .. offsets_[i + 1]).
   std::vector<int> offsets_, targets_;
-  mutable std::vector<EdgeState> edge_state_;  // per CSR slot
-  mutable std::vector<float> node_clearance_;  // metres; NaN: not measured yet
+  // Per CSR slot: [0] clear of obstacles, [1] also of frontiers by frontier_clearance_ (reset when
+  // a request asks another frontier clearance).
+  mutable std::vector<EdgeState> edge_state_[2];
+  mutable double edge_state_frontier_clearance_ = 0.0;
+  mutable double frontier_clearance_ = 0.0;           // of the request being planned (metres)
+  mutable std::vector<float> node_clearance_;         // metres from obstacles; NaN: not measured
+  mutable std::vector<float> frontier_clearance_of_;  // metres from frontiers; NaN: not measured
   mutable int edges_checked_ = 0;
   PlannerBuildTimes build_times_;
 };

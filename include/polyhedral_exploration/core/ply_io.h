@@ -31,11 +31,18 @@ void writePolyhedronPly(const std::string& path, const Polyhedron& polyhedron,
                         PlyEncoding encoding = PlyEncoding::kBinaryLittleEndian,
                         const PlyExtras* extras = nullptr);
 
+// What the reader does with a face of more than three corners.
+enum class PlyPolygons {
+  kRefuse,          // an error: typed polyhedra and maps are triangle meshes
+  kFanTriangulate,  // a fan from its first corner (scene meshes)
+};
+
 // Reads ascii or binary_little_endian PLY with triangle faces (x, y, z as float or double).
 // Faces without a `type` property are read as obstacles and *has_types is set false. Other
 // scalar vertex and face properties go to *extras (as integers) when given, with the comments.
 // Throws std::runtime_error with the path and reason.
 Polyhedron readPolyhedronPly(const std::string& path, bool* has_types = nullptr,
-                             PlyExtras* extras = nullptr);
+                             PlyExtras* extras = nullptr,
+                             PlyPolygons polygons = PlyPolygons::kRefuse);
 
 }  // namespace polyhedral_exploration

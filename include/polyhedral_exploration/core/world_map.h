@@ -279,6 +279,14 @@ class WorldMap {
     blocks_ = std::move(blocks);
     keyframes_ = std::move(keyframes);
     indices_.clear();
+    for (const auto& entry : blocks_) revisions_[entry.first] = ++revision_;
+  }
+
+  // A number that changes whenever block `key` changes (0: no such block): what a cache of
+  // per-block results keys on.
+  uint64_t blockRevision(const BlockKey& key) const {
+    const auto it = revisions_.find(key);
+    return it == revisions_.end() || !blocks_.count(key) ? 0 : it->second;
   }
 
  private:
@@ -297,6 +305,8 @@ class WorldMap {
   std::map<BlockKey, SurfaceMesh> blocks_;
   std::vector<Eigen::Isometry3d> keyframes_;
   mutable std::map<BlockKey, std::shared_ptr<BlockIndex>> indices_;
+  std::map<BlockKey, uint64_t> revisions_;
+  uint64_t revision_ = 0;
 };
 
 }  // namespace polyhedral_exploration

@@ -5,6 +5,7 @@
 #include <string>
 #include <vector>
 
+#include <geometry_msgs/Point.h>
 #include <geometry_msgs/Transform.h>
 #include <nav_msgs/Path.h>
 #include <sensor_msgs/CameraInfo.h>
@@ -36,6 +37,12 @@ PinholeIntrinsics intrinsicsFromMsg(const sensor_msgs::CameraInfo& msg, int widt
 
 // A TF transform as an isometry; refuses non-finite values and a non-unit quaternion.
 Eigen::Isometry3d isometryFromMsg(const geometry_msgs::Transform& msg);
+
+// A point in metres: finite and within max_coordinate of the origin.
+Eigen::Vector3d pointFromMsg(const geometry_msgs::Point& msg);
+// Bounds as xmin ymin zmin xmax ymax zmax (each minimum below its maximum); no values: an empty
+// box (no bounds).
+Eigen::AlignedBox3d boundsFromMsg(const std::vector<double>& values);
 
 // The frame id without a leading '/' (TUM bags use "/world", tf2 refuses it).
 std::string stripLeadingSlash(const std::string& frame_id);

@@ -1,0 +1,8 @@
+# The mapper's settings for exploration, over config/mapper.yaml (explore_sim.launch loads both).
+use_tetra_planner: false      # the exploration loop asks for paths (~plan_path) when it needs one
+robot_radius: 0.35            # metres: the simulated robot's 0.2 m and a margin: scans cut the
+                              # corners of what they see edge-on by centimetres
+blacklist_radius: 0.5         # metres: frontier faces this near a blacklisted frontier are no goals
+min_frontier_area: 0.05       # square metres: smaller frontier faces are no goals
+keyframe_distance: 0.3        # metres: a robot moving 0.1 m a frame would union every frame
+keyframe_angle: 20.0          # degrees (the news rule still takes a view that sees past the map)

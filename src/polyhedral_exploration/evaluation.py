@@ -1,0 +1,173 @@
+"""A map measured against a scene's ground truth, with the definitions of NICE-SLAM's
+eval_recon.py: the completion ratio is the share of the ground truth's observable surface samples
+that lie within `threshold` (5 cm) of the map's obstacle faces, completion their mean distance to
+them; accuracy is the mean (and 90th percentile) distance of samples of the map's obstacle faces to
+the ground truth's surface samples. Distances to a surface are taken to dense samples of it (1 cm
+apart by default), which overstates each by at most about half that spacing.
+
+The ground truth is the samples PLY that `observable_surface` writes (float x y z, uchar
+observable); the map is a typed polyhedron PLY as build_map, save_map and explore write it.
+"""
+import math
+
+import numpy as np
+from scipy.spatial import cKDTree
+
+OBSTACLE = 0  # the map PLY's face type of observed surface
+
+_PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
+              "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
+              "uint": "u4", "uint32": "u4", "float": "f4", "float32": "f4", "double": "f8",
+              "float64": "f8"}
+
+
+class PlyError(ValueError):
+    pass
+
+
+def _parse_header(data, path):
+    end = data.find(b"end_header")
+    if not data.startswith(b"ply") or end < 0:
+        raise PlyError("%s: not a PLY file (no 'ply' ... 'end_header')" % path)
+    body = data.index(b"\n", end) + 1
+    fmt, elements = None, []
+    for line in data[:end].decode("latin-1").splitlines():
+        words = line.split()
+        if not words or words[0] in ("ply", "comment", "obj_info"):
+            continue
+        if words[0] == "format":
+            fmt = words[1] if len(words) > 1 else None
+        elif words[0] == "element" and len(words) == 3:
+            count = int(words[2])
+            if count < 0:
+                raise PlyError("%s: element %s has a negative count" % (path, words[1]))
+            elements.append((words[1], count, []))
+        elif words[0] == "property" and elements:
+            if words[1] == "list" and len(words) == 5:
+                elements[-1][2].append((words[4], (words[2], words[3])))
+            elif len(words) == 3:
+                elements[-1][2].append((words[2], words[1]))
+            else:
+                raise PlyError("%s: bad property line '%s'" % (path, line))
+        else:
+            raise PlyError("%s: unexpected header line '%s'" % (path, line))
+    if fmt not in ("binary_little_endian", "ascii"):
+        raise PlyError("%s: format %s is not read (binary_little_endian or ascii)" % (path, fmt))
+    for _, _, props in elements:
+        for _, kind in props:
+            for k in (kind if isinstance(kind, tuple) else (kind,)):
+                if k not in _PLY_TYPES:
+                    raise PlyError("%s: unknown property type '%s'" % (path, k))
+    return fmt, elements, body
+
+
+def read_ply(path):
+    """{element: {property: array}} of a PLY file; a list property of triangles comes as an (N, 3)
+    array. Lists of other lengths, other formats and truncated files raise PlyError."""
+    with open(path, "rb") as f:
+        data = f.read()
+    fmt, elements, offset = _parse_header(data, path)
+    result = {}
+    if fmt == "ascii":
+        words = data[offset:].split()
+        position = 0
+        for name, count, props in elements:
+            columns = {p: [] for p, _ in props}
+            for _ in range(count):
+                for prop, kind in props:
+                    if isinstance(kind, tuple):
+                        n = int(words[position])
+                        if n != 3:
+                            raise PlyError("%s: a %s list of %d entries (only triangles are read)"
+                                           % (path, prop, n))
+                        columns[prop].append([int(w) for w in words[position + 1:position + 4]])
+                        position += 4
+                    else:
+                        columns[prop].append(float(words[position]))
+                        position += 1
+            result[name] = {p: np.array(v) for p, v in columns.items()}
+        return result
+    for name, count, props in elements:
+        fields = []
+        for prop, kind in props:
+            if isinstance(kind, tuple):
+                fields += [(prop + "__count", "<" + _PLY_TYPES[kind[0]]),
+                           (prop, "<" + _PLY_TYPES[kind[1]], (3,))]
+            else:
+                fields.append((prop, "<" + _PLY_TYPES[kind]))
+        dtype = np.dtype(fields)
+        if offset + dtype.itemsize * count > len(data):
+            raise PlyError("%s: truncated: %d %s records of %d bytes need more than the file's %d "
+                           "bytes" % (path, count, name, dtype.itemsize, len(data)))
+        records = np.frombuffer(data, dtype=dtype, count=count, offset=offset)
+        for prop, kind in props:
+            if isinstance(kind, tuple) and np.any(records[prop + "__count"] != 3):
+                raise PlyError("%s: %s lists other than triangles (only triangles are read)"
+                               % (path, prop))
+        offset += dtype.itemsize * count
+        result[name] = {p: np.array(records[p]) for p, _ in props}
+    return result
+
+
+def read_map_obstacles(path):
+    """The map's obstacle triangles as an (N, 3, 3) array of corners, metres."""
+    ply = read_ply(path)
+    if "vertex" not in ply or "face" not in ply or "type" not in ply["face"]:
+        raise PlyError("%s: not a typed polyhedron (vertices, and faces with a type)" % path)
+    v = ply["vertex"]
+    vertices = np.stack([v["x"], v["y"], v["z"]], axis=1).astype(float)
+    faces = ply["face"]["vertex_indices"].astype(np.int64)
+    if faces.size and (faces.min() < 0 or faces.max() >= len(vertices)):
+        raise PlyError("%s: a face names a vertex the file does not have" % path)
+    if not np.all(np.isfinite(vertices)):
+        raise PlyError("%s: a vertex is not finite" % path)
+    return vertices[faces[ply["face"]["type"] == OBSTACLE]]
+
+
+def read_ground_truth(path):
+    """The observable ground-truth samples (M, 3) of an observable_surface PLY, and all of them."""
+    v = read_ply(path).get("vertex", {})
+    if not all(k in v for k in ("x", "y", "z", "observable")):
+        raise PlyError("%s: not ground-truth samples (x y z observable)" % path)
+    points = np.stack([v["x"], v["y"], v["z"]], axis=1).astype(float)
+    return points[v["observable"] > 0], points
+
+
+def sample_triangles(triangles, per_m2, seed=1):
+    """About per_m2 uniform samples a square metre over the triangles (at least one on each
+    triangle larger than 1/per_m2), seeded."""
+    if len(triangles) == 0:
+        return np.zeros((0, 3))
+    a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
+    areas = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    rng = np.random.default_rng(seed)
+    counts = np.floor(areas * per_m2 + rng.random(len(areas))).astype(np.int64)
+    index = np.repeat(np.arange(len(triangles)), counts)
+    u, w = rng.random(len(index)), rng.random(len(index))
+    flip = u + w > 1.0
+    u[flip], w[flip] = 1.0 - u[flip], 1.0 - w[flip]
+    return a[index] + u[:, None] * (b - a)[index] + w[:, None] * (c - a)[index]
+
+
+def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=10000.0,
+             seed=1):
+    """The figures of one map against its ground truth (a dict; distances in metres)."""
+    map_samples = sample_triangles(map_triangles, map_per_m2, seed)
+    result = {"threshold_m": threshold, "ground_truth_samples": int(len(observable)),
+              "map_obstacle_area_m2": float(0.5 * np.linalg.norm(np.cross(
+                  map_triangles[:, 1] - map_triangles[:, 0],
+                  map_triangles[:, 2] - map_triangles[:, 0]), axis=1).sum())
+              if len(map_triangles) else 0.0}
+    if len(observable) == 0:
+        raise ValueError("the ground truth has no observable sample")
+    if len(map_samples) == 0:
+        result.update(completion_ratio=0.0, completion_m=math.inf, accuracy_m=math.inf,
+                      accuracy_p90_m=math.inf)
+        return result
+    to_map, _ = cKDTree(map_samples).query(observable)
+    to_truth, _ = cKDTree(all_samples).query(map_samples)
+    result.update(completion_ratio=float(np.mean(to_map <= threshold)),
+                  completion_m=float(np.mean(to_map)),
+                  accuracy_m=float(np.mean(to_truth)),
+                  accuracy_p90_m=float(np.percentile(to_truth, 90)))
+    return result
