@@ -12,7 +12,7 @@ TUM := $(abspath $(REPO)/../shared/data/tum/rgbd_dataset_freiburg1_xyz)
 DEVEL := $(WS)/devel
 BIN := $(DEVEL)/lib/polyhedral_exploration
 
-.PHONY: deps build test demo bench format lint clean
+.PHONY: deps build test demo bench bench-explore format lint clean
 
 deps:
 	@bash tools/install_deps.sh
@@ -44,6 +44,7 @@ demo: build
 	@$(BIN)/plan_path --map $(OUT)/map.ply --from-last-keyframe --output $(OUT)/path.json \
 	  --polyline $(OUT)/path.ply && echo "wrote $(OUT)/path.json and $(OUT)/path.ply"
 	@bash tools/ros_demo.sh $(DEVEL) $(TUM) $(OUT)/ros
+	@bash tools/explore_demo.sh $(DEVEL) $(OUT)/explore
 
 bench: build
 	@bash bench/run_reduction_bench.sh $(BIN) $(TUM) $(OUT)/bench
@@ -51,6 +52,11 @@ bench: build
 	@echo "== planner: times against map size (synthetic rooms, and the map of the shipped frames)"
 	@$(BIN)/planner_bench --map $(OUT)/map_bench/map.ply > $(OUT)/planner_bench.json
 	@echo "wrote $(OUT)/planner_bench.json"
+
+# The exploration benchmark: simulated exploration of the built-in scenes (long: a real
+# building takes tens of minutes); tables in bench/results/exploration_bench.*.
+bench-explore: build
+	@source $(DEVEL)/setup.bash && /usr/bin/python3 bench/exploration_bench.py --out $(OUT)/explore_bench
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

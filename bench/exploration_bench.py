@@ -1,0 +1,134 @@
+#!/usr/bin/env python3
+"""The exploration benchmark: explore_sim.launch on the built-in scenes (procedural rooms, and
+the real buildings of ../shared/data/scenes), each run measured against what the camera could
+observe from the reachable free space (observable_surface, evaluate_map). Prints JSON and a
+table; writes both to --results (bench/results/exploration_bench.{json,md}).
+
+  exploration_bench.py --out DIR [--scenes rooms_2x2 cafe ...] [--results bench/results]
+
+Not a test: a run of a real building takes tens of minutes.
+"""
+import argparse
+import json
+import os
+import socket
+import subprocess
+import sys
+import time
+
+from polyhedral_exploration.scene_generator import make_scene, write_scene
+
+HERE = os.path.dirname(os.path.abspath(__file__))
+SHARED_SCENES = os.path.normpath(os.path.join(HERE, "..", "..", "shared", "data", "scenes"))
+
+# name: (layout, size, seed) for make_scene, or (file, start "x y z yaw", bounds); time limit s.
+SCENES = {
+    "room_1x1": (("rooms", [1, 1], 3), 300),
+    "rooms_2x2": (("rooms", [2, 2], 1), 900),
+    "corridor_3": (("corridor", [3], 2), 900),
+    "cafe": (("cafe.ply", "0 0 1.2 0", "-5.1 -12.2 0 5.1 12.2 2.8"), 1800),
+}
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def words(values):
+    return " ".join("%.4f" % v for v in values)
+
+
+def prepare(name, spec, out):
+    if spec[0].endswith(".ply"):
+        path = os.path.join(SHARED_SCENES, spec[0])
+        return path, spec[1], spec[2]
+    layout, size, seed = spec
+    scene, start, bounds = make_scene(layout, size, seed)
+    path = os.path.join(out, name + ".ply")
+    write_scene(scene, start, bounds, path, seed, layout)
+    return path, words(start), words(bounds)
+
+
+def run_scene(name, out):
+    spec, time_limit = SCENES[name]
+    scene, start, bounds = prepare(name, spec, out)
+    run = os.path.join(out, name)
+    os.makedirs(run, exist_ok=True)
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
+    wall = time.time()
+    with open(os.path.join(run, "launch.log"), "w") as log:
+        subprocess.run(["roslaunch", "-p", str(port), "polyhedral_exploration",
+                        "explore_sim.launch", "scene:=" + scene, "start:=" + start,
+                        "bounds:=" + bounds, "output:=" + run, "time_limit:=%d" % time_limit],
+                       env=env, stdout=log, stderr=subprocess.STDOUT, check=False)
+    wall = time.time() - wall
+    result_path = os.path.join(run, "exploration.json")
+    if not os.path.exists(result_path):
+        return {"scene": name, "status": "failed", "reason": "no exploration.json; see " +
+                os.path.join(run, "launch.log")}
+    result = json.load(open(result_path))
+    truth = os.path.join(out, name + "_truth.ply")
+    if not os.path.exists(truth):
+        subprocess.run(["rosrun", "polyhedral_exploration", "observable_surface", "--scene",
+                        scene, "--bounds", bounds, "--start", " ".join(start.split()[:3]),
+                        "--output", truth], check=True, stdout=subprocess.DEVNULL)
+    evaluation = os.path.join(run, "eval.json")
+    subprocess.run(["rosrun", "polyhedral_exploration", "evaluate_map", "--map",
+                    os.path.join(run, "map.ply"), "--ground-truth", truth, "--output",
+                    evaluation], check=True, stdout=subprocess.DEVNULL)
+    figures = json.load(open(evaluation))
+    return {"scene": name, "status": result["status"], "reason": result["reason"],
+            "sim_time_s": result["sim_time_s"], "wall_time_s": round(wall, 1),
+            "path_length_m": round(result["path_length_m"], 1),
+            "collisions": result["collisions"], "keyframes": result["keyframes"],
+            "frames": result["frames"], "frame_ms_median": result["frame_ms"]["median"],
+            "frame_ms_max": result["frame_ms"]["max"],
+            "plan_ms_median": result["plan_ms"]["median"], "plan_ms_max": result["plan_ms"]["max"],
+            "completion_ratio": round(figures["completion_ratio"], 3),
+            "accuracy_m": round(figures["accuracy_m"], 4), "map_faces": result["map_faces"],
+            "map_bytes": result["map_bytes"]}
+
+
+def table(rows):
+    lines = ["| scene | status | sim s | wall s | path m | collisions | completion ratio at 5 cm "
+             "| accuracy cm | frame ms (median, max) | plan ms (median, max) | map faces |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+    for r in rows:
+        if "completion_ratio" not in r:
+            lines.append("| %s | %s | | | | | | | | | |" % (r["scene"], r["status"]))
+            continue
+        lines.append("| %s | %s | %.1f | %.0f | %.1f | %d | %.3f | %.1f | %.0f, %.0f | %.0f, %.0f "
+                     "| %d |" % (r["scene"], r["status"], r["sim_time_s"], r["wall_time_s"],
+                                 r["path_length_m"], r["collisions"], r["completion_ratio"],
+                                 100 * r["accuracy_m"], r["frame_ms_median"], r["frame_ms_max"],
+                                 r["plan_ms_median"], r["plan_ms_max"], r["map_faces"]))
+    return "\n".join(lines)
+
+
+def main():
+    parser = argparse.ArgumentParser(description=__doc__,
+                                     formatter_class=argparse.RawDescriptionHelpFormatter)
+    parser.add_argument("--out", required=True, help="folder for the runs")
+    parser.add_argument("--scenes", nargs="+", default=sorted(SCENES), choices=sorted(SCENES))
+    parser.add_argument("--results", default=os.path.join(HERE, "results"))
+    args = parser.parse_args()
+    os.makedirs(args.out, exist_ok=True)
+    rows = [run_scene(name, args.out) for name in args.scenes]
+    print(json.dumps(rows, indent=1))
+    text = table(rows)
+    print(text)
+    os.makedirs(args.results, exist_ok=True)
+    with open(os.path.join(args.results, "exploration_bench.json"), "w") as stream:
+        json.dump(rows, stream, indent=1)
+    with open(os.path.join(args.results, "exploration_bench.md"), "w") as stream:
+        stream.write("# Exploration benchmark\n\n`make bench-explore` (bench/exploration_bench.py)"
+                     ": explore_sim.launch on each scene, then observable_surface and "
+                     "evaluate_map. Release build.\n\n" + text + "\n")
+    sys.exit(0 if all(r["status"] != "failed" for r in rows) else 1)
+
+
+if __name__ == "__main__":
+    main()
