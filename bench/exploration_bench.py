@@ -4,7 +4,7 @@ the real buildings of ../shared/data/scenes), each run measured against what the
 observe from the reachable free space (observable_surface, evaluate_map). Prints JSON and a
 table; writes both to --results (bench/results/exploration_bench.{json,md}).
 
-  exploration_bench.py --out DIR [--scenes rooms_2x2 cafe ...] [--results bench/results]
+  exploration_bench.py --out DIR [--scenes rooms_2x2 cafe ...] [--results bench/results] [--reuse]
 
 Not a test: a run of a real building takes tens of minutes.
 """
@@ -14,7 +14,6 @@ import os
 import socket
 import subprocess
 import sys
-import time
 
 from polyhedral_exploration.scene_generator import make_scene, write_scene
 
@@ -51,21 +50,21 @@ def prepare(name, spec, out):
     return path, words(start), words(bounds)
 
 
-def run_scene(name, out):
+def run_scene(name, out, reuse=False):
     spec, time_limit = SCENES[name]
     scene, start, bounds = prepare(name, spec, out)
     run = os.path.join(out, name)
     os.makedirs(run, exist_ok=True)
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
-    wall = time.time()
-    with open(os.path.join(run, "launch.log"), "w") as log:
-        subprocess.run(["roslaunch", "-p", str(port), "polyhedral_exploration",
-                        "explore_sim.launch", "scene:=" + scene, "start:=" + start,
-                        "bounds:=" + bounds, "output:=" + run, "time_limit:=%d" % time_limit],
-                       env=env, stdout=log, stderr=subprocess.STDOUT, check=False)
-    wall = time.time() - wall
     result_path = os.path.join(run, "exploration.json")
+    if not (reuse and os.path.exists(result_path)):
+        port = free_port()
+        env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
+        with open(os.path.join(run, "launch.log"), "w") as log:
+            subprocess.run(["roslaunch", "-p", str(port), "polyhedral_exploration",
+                            "explore_sim.launch", "scene:=" + scene, "start:=" + start,
+                            "bounds:=" + bounds, "output:=" + run,
+                            "time_limit:=%d" % time_limit],
+                           env=env, stdout=log, stderr=subprocess.STDOUT, check=False)
     if not os.path.exists(result_path):
         return {"scene": name, "status": "failed", "reason": "no exploration.json; see " +
                 os.path.join(run, "launch.log")}
@@ -81,7 +80,7 @@ def run_scene(name, out):
                     evaluation], check=True, stdout=subprocess.DEVNULL)
     figures = json.load(open(evaluation))
     return {"scene": name, "status": result["status"], "reason": result["reason"],
-            "sim_time_s": result["sim_time_s"], "wall_time_s": round(wall, 1),
+            "sim_time_s": result["sim_time_s"], "wall_time_s": round(result["wall_time_s"], 1),
             "path_length_m": round(result["path_length_m"], 1),
             "collisions": result["collisions"], "keyframes": result["keyframes"],
             "frames": result["frames"], "frame_ms_median": result["frame_ms"]["median"],
@@ -114,9 +113,11 @@ def main():
     parser.add_argument("--out", required=True, help="folder for the runs")
     parser.add_argument("--scenes", nargs="+", default=sorted(SCENES), choices=sorted(SCENES))
     parser.add_argument("--results", default=os.path.join(HERE, "results"))
+    parser.add_argument("--reuse", action="store_true",
+                        help="measure the runs already in --out instead of running them again")
     args = parser.parse_args()
     os.makedirs(args.out, exist_ok=True)
-    rows = [run_scene(name, args.out) for name in args.scenes]
+    rows = [run_scene(name, args.out, args.reuse) for name in args.scenes]
     print(json.dumps(rows, indent=1))
     text = table(rows)
     print(text)

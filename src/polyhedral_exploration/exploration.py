@@ -299,8 +299,8 @@ class Explorer(object):
 
     def _approach(self, obs, frontier, normal, path):
         """A plan to look at `frontier`: to its viewpoint if the planner finds one, else along
-        `path` (to the frontier itself; planned when None) with its last view_distance cut
-        off."""
+        `path` (to the frontier itself) with its last view_distance cut off; None without
+        either."""
         if normal is not None:
             view, yaw = self.viewpoint(frontier, normal, frontier - obs.position)
             to_view = self.planner.path_to(obs.position, view)
@@ -311,10 +311,7 @@ class Explorer(object):
                 waypoints[-1] = (x, y, z, yaw)
                 return waypoints, (view, yaw), to_view.length_m
         if path is None:
-            path = self.planner.path_to(obs.position, frontier)
-            self.plans += 1
-            if not path.found:
-                return None, None, 0.0
+            return None, None, 0.0
         waypoints = self._waypoints(path, obs, cut=self.config.view_distance)
         return waypoints, None, path.length_m
 

@@ -96,8 +96,17 @@ def test_an_observed_frontier_counts_as_reached_and_the_next_is_taken():
     assert d.path
 
 
+class FakeWorldWithNormals(FakeWorld):
+    """Frontier faces facing +x: the loop approaches their viewpoints."""
+
+    def nearest_frontier(self, start, bounds, blacklist):
+        plan = FakeWorld.nearest_frontier(self, start, bounds, blacklist)
+        plan.normal = np.array([1.0, 0.0, 0.0]) if plan.found else None
+        return plan
+
+
 def test_hysteresis_keeps_the_goal_unless_another_is_clearly_nearer():
-    world = FakeWorld([(6.0, 1.0, 1.0)])
+    world = FakeWorldWithNormals([(6.0, 1.0, 1.0)])
     explorer = make(world, hysteresis=0.7, replan_period_s=0.0)
     start = np.array([1.0, 1.0, 1.0])
     explorer.step(Observation(0.0, start, 0.0, False))
