@@ -11,10 +11,10 @@ Not a test: a run of a real building takes tens of minutes.
 import argparse
 import json
 import os
-import socket
-import subprocess
 import sys
 
+from polyhedral_exploration.evaluation import evaluate, read_ground_truth, read_map_obstacles
+from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
 from polyhedral_exploration.scene_generator import make_scene, write_scene
 
 HERE = os.path.dirname(os.path.abspath(__file__))
@@ -29,25 +29,15 @@ SCENES = {
 }
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
-
-
-def words(values):
-    return " ".join("%.4f" % v for v in values)
-
-
 def prepare(name, spec, out):
     if spec[0].endswith(".ply"):
         path = os.path.join(SHARED_SCENES, spec[0])
-        return path, spec[1], spec[2]
+        return path, [float(v) for v in spec[1].split()], [float(v) for v in spec[2].split()]
     layout, size, seed = spec
     scene, start, bounds = make_scene(layout, size, seed)
     path = os.path.join(out, name + ".ply")
     write_scene(scene, start, bounds, path, seed, layout)
-    return path, words(start), words(bounds)
+    return path, start, bounds
 
 
 def run_scene(name, out, reuse=False):
@@ -57,28 +47,19 @@ def run_scene(name, out, reuse=False):
     os.makedirs(run, exist_ok=True)
     result_path = os.path.join(run, "exploration.json")
     if not (reuse and os.path.exists(result_path)):
-        port = free_port()
-        env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
-        with open(os.path.join(run, "launch.log"), "w") as log:
-            subprocess.run(["roslaunch", "-p", str(port), "polyhedral_exploration",
-                            "explore_sim.launch", "scene:=" + scene, "start:=" + start,
-                            "bounds:=" + bounds, "output:=" + run,
-                            "time_limit:=%d" % time_limit],
-                           env=env, stdout=log, stderr=subprocess.STDOUT, check=False)
+        run_explore_sim(os.path.join(run, "launch.log"), scene=scene, start=words(start),
+                        bounds=words(bounds), output=run, time_limit=time_limit)
     if not os.path.exists(result_path):
         return {"scene": name, "status": "failed", "reason": "no exploration.json; see " +
                 os.path.join(run, "launch.log")}
     result = json.load(open(result_path))
     truth = os.path.join(out, name + "_truth.ply")
     if not os.path.exists(truth):
-        subprocess.run(["rosrun", "polyhedral_exploration", "observable_surface", "--scene",
-                        scene, "--bounds", bounds, "--start", " ".join(start.split()[:3]),
-                        "--output", truth], check=True, stdout=subprocess.DEVNULL)
-    evaluation = os.path.join(run, "eval.json")
-    subprocess.run(["rosrun", "polyhedral_exploration", "evaluate_map", "--map",
-                    os.path.join(run, "map.ply"), "--ground-truth", truth, "--output",
-                    evaluation], check=True, stdout=subprocess.DEVNULL)
-    figures = json.load(open(evaluation))
+        observable_surface(scene, bounds, start, truth)
+    figures = evaluate(read_map_obstacles(os.path.join(run, "map.ply")),
+                       *read_ground_truth(truth))
+    with open(os.path.join(run, "eval.json"), "w") as stream:
+        json.dump(figures, stream, indent=1)
     return {"scene": name, "status": result["status"], "reason": result["reason"],
             "sim_time_s": result["sim_time_s"], "wall_time_s": round(result["wall_time_s"], 1),
             "path_length_m": round(result["path_length_m"], 1),

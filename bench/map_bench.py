@@ -201,7 +201,7 @@ def main():
     # outside the timed stages (why, not isolated: the heap or the page cache). That run also
     # measures how far the re-simplifications moved the obstacle surface (which changes nothing).
     # The timed run follows; its map must be the same (the maps are deterministic up to rare ties,
-    # see README).
+    # see docs/world_map.md).
     build_map(os.path.join(args.out, "map_saving_scans.ply"), scans_stats_path, "--save-scans", scans_dir,
               "--measure-simplification")
     summary = build_map(os.path.join(args.out, "map.ply"), stats_path)

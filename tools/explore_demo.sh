@@ -5,15 +5,7 @@
 # Usage: explore_demo.sh DEVEL_DIR OUT_DIR
 set -euo pipefail
 devel=$1 out=$2
-export PATH=/usr/bin:$PATH
-set +u
-source "$devel/setup.bash"
-set -u
-mkdir -p "$out"
-export ROS_HOME="$out/ros_home"
-# A master of our own on a free port, so that a running ROS graph is never touched.
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://localhost:$port
+source "$(dirname "$0")/own_ros_master.sh" "$devel" "$out"
 
 echo "== make_scene: a 3.5 x 4.1 m room with furniture (seed 3)"
 rosrun polyhedral_exploration make_scene "$out/room.ply" --layout rooms --size 1 1 --seed 3 > /dev/null

@@ -5,15 +5,7 @@
 # Usage: ros_demo.sh DEVEL_DIR TUM_FOLDER OUT_DIR
 set -euo pipefail
 devel=$1 tum=$2 out=$3
-export PATH=/usr/bin:$PATH
-set +u
-source "$devel/setup.bash"
-set -u
-mkdir -p "$out"
-export ROS_HOME="$out/ros_home"
-# A master of our own on a free port, so that a running ROS graph is never touched.
-port=$(/usr/bin/python3 -c 'import socket; s = socket.socket(); s.bind(("", 0)); print(s.getsockname()[1])')
-export ROS_MASTER_URI=http://localhost:$port
+source "$(dirname "$0")/own_ros_master.sh" "$devel" "$out"
 
 echo "== tum_to_bag: the shipped frames as a bag with the TUM layout"
 rosrun polyhedral_exploration tum_to_bag "$tum" "$out/fr1_xyz.bag" 2> /dev/null

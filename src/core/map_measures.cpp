@@ -131,22 +131,15 @@ MeasuresWithin measureWithin(const WorldMap& map, const Eigen::AlignedBox3d& box
   const BlockGrid grid = map.grid();
   for (const auto& entry : map.blocks()) {
     const uint64_t revision = map.blockRevision(entry.first);
-    if (cache != nullptr) {
-      const auto cached = cache->blocks.find(entry.first);
-      if (cached != cache->blocks.end() && cached->second.first == revision) {
-        measures.volume_m3 += cached->second.second.volume_m3;
-        measures.obstacle_area_m2 += cached->second.second.obstacle_area_m2;
-        measures.frontier_area_m2 += cached->second.second.frontier_area_m2;
-        measures.approximated_blocks += cached->second.second.approximated_blocks;
-        continue;
-      }
+    if (cache == nullptr) {
+      measures += measureBlock(entry.first, entry.second, grid, box);
+      continue;
     }
-    const MeasuresWithin block_measures = measureBlock(entry.first, entry.second, grid, box);
-    if (cache != nullptr) cache->blocks[entry.first] = {revision, block_measures};
-    measures.volume_m3 += block_measures.volume_m3;
-    measures.obstacle_area_m2 += block_measures.obstacle_area_m2;
-    measures.frontier_area_m2 += block_measures.frontier_area_m2;
-    measures.approximated_blocks += block_measures.approximated_blocks;
+    auto& cached = cache->blocks[entry.first];
+    if (cached.first != revision || revision == 0) {
+      cached = {revision, measureBlock(entry.first, entry.second, grid, box)};
+    }
+    measures += cached.second;
   }
   return measures;
 }

@@ -133,13 +133,21 @@ def read_ground_truth(path):
     return points[v["observable"] > 0], points
 
 
+def triangle_areas(triangles):
+    """The areas (square metres) of an (N, 3, 3) array of triangles."""
+    if len(triangles) == 0:
+        return np.zeros(0)
+    return 0.5 * np.linalg.norm(np.cross(triangles[:, 1] - triangles[:, 0],
+                                         triangles[:, 2] - triangles[:, 0]), axis=1)
+
+
 def sample_triangles(triangles, per_m2, seed=1):
     """About per_m2 uniform samples a square metre over the triangles (at least one on each
     triangle larger than 1/per_m2), seeded."""
     if len(triangles) == 0:
         return np.zeros((0, 3))
     a, b, c = triangles[:, 0], triangles[:, 1], triangles[:, 2]
-    areas = 0.5 * np.linalg.norm(np.cross(b - a, c - a), axis=1)
+    areas = triangle_areas(triangles)
     rng = np.random.default_rng(seed)
     counts = np.floor(areas * per_m2 + rng.random(len(areas))).astype(np.int64)
     index = np.repeat(np.arange(len(triangles)), counts)
@@ -154,10 +162,7 @@ def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=
     """The figures of one map against its ground truth (a dict; distances in metres)."""
     map_samples = sample_triangles(map_triangles, map_per_m2, seed)
     result = {"threshold_m": threshold, "ground_truth_samples": int(len(observable)),
-              "map_obstacle_area_m2": float(0.5 * np.linalg.norm(np.cross(
-                  map_triangles[:, 1] - map_triangles[:, 0],
-                  map_triangles[:, 2] - map_triangles[:, 0]), axis=1).sum())
-              if len(map_triangles) else 0.0}
+              "map_obstacle_area_m2": float(triangle_areas(map_triangles).sum())}
     if len(observable) == 0:
         raise ValueError("the ground truth has no observable sample")
     if len(map_samples) == 0:

@@ -23,6 +23,7 @@ from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from polyhedral_exploration.atomic_output import atomic_open, atomic_path
+from polyhedral_exploration.evaluation import triangle_areas
 from polyhedral_exploration.exploration import ExplorationConfig, Explorer, Observation, Plan
 from polyhedral_exploration.msg import LoopReady, PolyhedralMap, RobotStatus, ScanStats
 from polyhedral_exploration.srv import MeasureMap, PlanPath, SaveMap
@@ -72,7 +73,7 @@ class MapperPlanner(object):
         # Metres the paths the robot follows keep from frontier faces (PlanPath.frontier_clearance).
         self.frontier_clearance = float(rospy.get_param("~frontier_clearance", 0.1))
 
-    def _call(self, start, goal=None, bounds=(), blacklist=(), frontier_clearance=False):
+    def _call(self, start, goal=None, bounds=(), blacklist=(), frontier_clearance=0.0):
         request = dict(start=point_msg(start), to_goal=goal is not None,
                        goal=point_msg(goal if goal is not None else start),
                        bounds=list(bounds), blacklist=[point_msg(p) for p in blacklist],
@@ -112,9 +113,7 @@ class FrontierIndex(object):
         types = np.frombuffer(bytes(msg.face_types), dtype=np.uint8)  # uint8[] arrives as bytes
         frontier = (types >= PolyhedralMap.FRONTIER_FAR) & (types <= PolyhedralMap.FRONTIER_OCCLUSION)
         corners = vertices[triangles[frontier]] if len(triangles) else np.zeros((0, 3, 3))
-        areas = 0.5 * np.linalg.norm(np.cross(corners[:, 1] - corners[:, 0],
-                                              corners[:, 2] - corners[:, 0]), axis=1)
-        centroids = corners.mean(axis=1)[areas >= self.min_area_m2]
+        centroids = corners.mean(axis=1)[triangle_areas(corners) >= self.min_area_m2]
         self._tree = cKDTree(centroids) if len(centroids) else None
         self.stamp = msg.header.stamp
 
@@ -152,11 +151,11 @@ class ExploreNode(object):
         self.frames = queue.Queue()
         self.maps = queue.Queue()
         self.collisions = 0
-        self.stats = []         # (frame_ms, keyframe, map_faces, map_bytes) per frame
+        self.stats = []         # (frame_ms, keyframe) per frame
         self.trajectory = []    # (stamp, tx ty tz qx qy qz qw) of the camera's optical frame
         self.progress = []      # per measure: sim time, volume, areas, path length
-        self.positions = []
-        self._length, self._summed = 0.0, 0
+        self.position = None    # the robot's, at the last frame
+        self.path_length_m = 0.0
         self.paths_sent = 0
         self.last_measure = None
         self.seconds = {"tf": 0.0, "map": 0.0, "measure": 0.0, "decide": 0.0, "wait": 0.0}
@@ -225,8 +224,10 @@ class ExploreNode(object):
                                % (position[0], position[1], position[2], self.config.bounds))
         t, q = optical.translation, optical.rotation
         self.trajectory.append((stamp.to_sec(), t.x, t.y, t.z, q.x, q.y, q.z, q.w))
-        self.positions.append(position)
-        self.stats.append((stats.frame_ms, stats.keyframe, stats.map_faces, stats.map_bytes))
+        if self.position is not None:
+            self.path_length_m += float(np.linalg.norm(position - self.position))
+        self.position = position
+        self.stats.append((stats.frame_ms, stats.keyframe))
         clock = time.time()
         if stats.keyframe:
             self._latest_map(stamp)
@@ -241,7 +242,7 @@ class ExploreNode(object):
             self.progress.append({"sim_time_s": sim_time, "free_volume_m3": volume,
                                   "obstacle_area_m2": area,
                                   "frontier_area_m2": measured.frontier_area_m2,
-                                  "path_length_m": self._path_length()})
+                                  "path_length_m": self.path_length_m})
         self.seconds["measure"] += time.time() - clock
         clock = time.time()
         decision = self.explorer.step(Observation(sim_time, position, yaw_of(base.rotation),
@@ -270,14 +271,6 @@ class ExploreNode(object):
             msg.poses.append(pose)
         self.path_pub.publish(msg)
         self.paths_sent += 1
-
-    def _path_length(self):
-        # Kept as a running sum: the sum over all positions each measure grew with the run.
-        while self._summed < len(self.positions) - 1:
-            self._length += float(np.linalg.norm(self.positions[self._summed + 1] -
-                                                 self.positions[self._summed]))
-            self._summed += 1
-        return self._length
 
     def _publish_markers(self, stamp, optical):
         markers = MarkerArray()
@@ -326,7 +319,7 @@ class ExploreNode(object):
         result = {
             "status": decision.status, "reason": decision.reason,
             "sim_time_s": self.trajectory[-1][0] - self.trajectory[0][0] if self.trajectory else 0,
-            "wall_time_s": wall, "path_length_m": self._path_length(),
+            "wall_time_s": wall, "path_length_m": self.path_length_m,
             "frames": len(self.stats), "keyframes": sum(1 for s in self.stats if s[1]),
             "plans": len(self.planner.plan_ms),
             "plan_ms": {"median": median(self.planner.plan_ms),

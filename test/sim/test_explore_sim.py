@@ -3,35 +3,21 @@ procedural room explored to `complete` with no collision and most of its walls o
 launch's bad inputs (a missing scene, a start in an obstacle, bounds without the start) ended in
 one clear line each."""
 import json
-import os
 import re
-import socket
-import subprocess
 
 import numpy as np
 import pytest
 
 from polyhedral_exploration.evaluation import evaluate, read_ground_truth, read_map_obstacles
+from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
 from polyhedral_exploration.scene_generator import make_scene, write_scene
 
 
-def free_port():
-    with socket.socket() as s:
-        s.bind(("localhost", 0))
-        return s.getsockname()[1]
-
-
 def roslaunch(tmp_path, timeout_s, **args):
-    port = free_port()
-    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port,
-               ROS_LOG_DIR=str(tmp_path / "log"))
-    command = ["roslaunch", "-p", str(port), "polyhedral_exploration", "explore_sim.launch"] + \
-        ["%s:=%s" % kv for kv in args.items()]
-    return subprocess.run(command, env=env, capture_output=True, text=True, timeout=timeout_s)
-
-
-def words(values):
-    return " ".join("%.4f" % v for v in values)
+    """The launch's output (stdout and stderr) as text."""
+    log = tmp_path / ("launch_%d.log" % len(list(tmp_path.glob("launch_*.log"))))
+    run_explore_sim(str(log), timeout_s, **args)
+    return log.read_text()
 
 
 @pytest.fixture(scope="module")
@@ -46,9 +32,9 @@ def room(tmp_path_factory):
 def test_a_small_room_is_explored_to_complete(room, tmp_path):
     scene, start, bounds = room
     out = tmp_path / "run"
-    run = roslaunch(tmp_path, 900, scene=scene, start=words(start), bounds=words(bounds),
+    text = roslaunch(tmp_path, 900, scene=scene, start=words(start), bounds=words(bounds),
                     output=str(out), time_limit=300)
-    assert (out / "exploration.json").exists(), run.stdout[-3000:] + run.stderr[-3000:]
+    assert (out / "exploration.json").exists(), text[-3000:]
     result = json.loads((out / "exploration.json").read_text())
     assert result["status"] == "complete", result["reason"]
     assert result["collisions"] == 0
@@ -59,9 +45,7 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     assert trajectory.shape[1] == 8 and len(trajectory) == result["frames"]
 
     truth = str(tmp_path / "truth.ply")
-    subprocess.run(["rosrun", "polyhedral_exploration", "observable_surface", "--scene", scene,
-                    "--bounds", words(bounds), "--start", words(start[:3]), "--output", truth,
-                    "--density", "1000"], check=True, capture_output=True)
+    observable_surface(scene, bounds, start, truth, density=1000)
     observable, samples = read_ground_truth(truth)
     walls = (observable[:, 2] > 0.1) & (observable[:, 2] < bounds[5] - 0.1)
     walls &= np.min(np.abs(np.stack([observable[:, 0] - bounds[0], observable[:, 0] - bounds[3],
@@ -73,8 +57,7 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     assert evaluate(triangles, observable, samples)["completion_ratio"] > 0.6
 
 
-def one_fatal_line(run, pattern):
-    text = run.stdout + run.stderr
+def one_fatal_line(text, pattern):
     fatal = [line for line in text.splitlines() if "[FATAL]" in line]
     assert len(fatal) == 1 and re.search(pattern, fatal[0]), text[-3000:]
 

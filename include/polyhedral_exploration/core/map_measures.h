@@ -13,6 +13,14 @@ struct MeasuresWithin {
   double obstacle_area_m2 = 0.0;  // of the obstacle faces' parts inside the box
   double frontier_area_m2 = 0.0;  // of the frontier faces' parts inside the box
   int approximated_blocks = 0;    // blocks whose clipped volume fell back to a sampled estimate
+
+  MeasuresWithin& operator+=(const MeasuresWithin& other) {
+    volume_m3 += other.volume_m3;
+    obstacle_area_m2 += other.obstacle_area_m2;
+    frontier_area_m2 += other.frontier_area_m2;
+    approximated_blocks += other.approximated_blocks;
+    return *this;
+  }
 };
 
 // Per-block measures kept between calls, by block revision (WorldMap::blockRevision): a map

@@ -157,74 +157,29 @@ std::vector<Eigen::Vector3f> reachableViewpoints(const SceneMesh& scene,
   return viewpoints;
 }
 
-std::vector<uint8_t> observableFromViewpoints(const RayCaster& scene, const SurfaceSamples& samples,
-                                              const std::vector<Eigen::Vector3f>& viewpoints,
-                                              const ObservabilityConfig& config) {
-  std::vector<uint8_t> observable(samples.points.size(), 0);
-  const SampleGrid grid(viewpoints, config.max_range);
-  const float cos_incidence = static_cast<float>(std::cos(config.max_incidence_angle * M_PI / 180));
-  const float tan_fov = static_cast<float>(std::tan(config.half_vertical_fov * M_PI / 180));
-  // Per sample: the viewpoints that could see it by range, field of view and incidence, nearest
-  // first; a ray from each (at most max_candidates) until one reaches the sample first.
-  parallelFor(samples.points.size(), config.threads, [&](size_t first, size_t end) {
-    std::vector<std::pair<float, uint32_t>> candidates;
-    for (size_t i = first; i < end; ++i) {
-      const Eigen::Vector3f& point = samples.points[i];
-      candidates.clear();
-      grid.forEachNear(point, config.max_range, [&](uint32_t v) {
-        const Eigen::Vector3f offset = point - viewpoints[v];
-        const float horizontal = std::hypot(offset.x(), offset.y());
-        // A level camera turned towards the sample: its depth is the horizontal distance.
-        if (horizontal < config.min_range || horizontal > config.max_range) return;
-        if (std::abs(offset.z()) > tan_fov * horizontal) return;
-        const float distance = offset.norm();
-        if (std::abs(offset.dot(samples.normals[i])) < cos_incidence * distance) return;
-        candidates.emplace_back(distance, v);
-      });
-      const size_t tries = std::min<size_t>(candidates.size(), config.max_candidates);
-      std::partial_sort(candidates.begin(), candidates.begin() + tries, candidates.end());
-      for (size_t c = 0; c < tries && !observable[i]; ++c) {
-        const float distance = candidates[c].first;
-        const Eigen::Vector3f& eye = viewpoints[candidates[c].second];
-        const RayHit hit = scene.cast(eye, (point - eye) / distance, 0.0f, distance + 0.05f);
-        observable[i] =
-            hit.hit && sameSurface(hit.distance_m, distance, 0.005f + 0.002f * distance);
-      }
-    }
-  });
-  return observable;
-}
+namespace {
 
-std::vector<uint8_t> observableFromPoses(const RayCaster& scene, const SurfaceSamples& samples,
-                                         const std::vector<Eigen::Isometry3d>& T_world_optical,
-                                         const PinholeIntrinsics& k, int width, int height,
-                                         const ObservabilityConfig& config) {
+// Per sample: the eyes within `radius` that `sees(sample, eye)` accepts (range, field of view,
+// incidence), nearest first; a ray from each (at most max_candidates) until one reaches the
+// sample before anything else.
+template <typename Sees>
+std::vector<uint8_t> observableFromEyes(const RayCaster& scene, const SurfaceSamples& samples,
+                                        const std::vector<Eigen::Vector3f>& eyes, double radius,
+                                        const ObservabilityConfig& config, const Sees& sees) {
   std::vector<uint8_t> observable(samples.points.size(), 0);
-  std::vector<Eigen::Vector3f> eyes;
-  std::vector<Eigen::Isometry3f> inverses;
-  for (const auto& T : T_world_optical) {
-    eyes.push_back(T.translation().cast<float>());
-    inverses.push_back(T.inverse().cast<float>());
-  }
   const SampleGrid grid(eyes, config.max_range);
   const float cos_incidence = static_cast<float>(std::cos(config.max_incidence_angle * M_PI / 180));
-  const double max_ray =
-      config.max_range *
-      std::sqrt(1.0 + std::pow(std::max(width, height) / std::min(k.fx, k.fy), 2));
   parallelFor(samples.points.size(), config.threads, [&](size_t first, size_t end) {
     std::vector<std::pair<float, uint32_t>> candidates;
     for (size_t i = first; i < end; ++i) {
       const Eigen::Vector3f& point = samples.points[i];
       candidates.clear();
-      grid.forEachNear(point, max_ray, [&](uint32_t p) {
-        const Eigen::Vector3f q = inverses[p] * point;  // in the optical frame
-        if (q.z() < config.min_range || q.z() > config.max_range) return;
-        const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
-        if (u < -0.5 || v < -0.5 || u > width - 0.5 || v > height - 0.5) return;
-        const Eigen::Vector3f offset = point - eyes[p];
+      grid.forEachNear(point, radius, [&](uint32_t e) {
+        if (!sees(point, e)) return;
+        const Eigen::Vector3f offset = point - eyes[e];
         const float distance = offset.norm();
         if (std::abs(offset.dot(samples.normals[i])) < cos_incidence * distance) return;
-        candidates.emplace_back(distance, p);
+        candidates.emplace_back(distance, e);
       });
       const size_t tries = std::min<size_t>(candidates.size(), config.max_candidates);
       std::partial_sort(candidates.begin(), candidates.begin() + tries, candidates.end());
@@ -238,6 +193,47 @@ std::vector<uint8_t> observableFromPoses(const RayCaster& scene, const SurfaceSa
     }
   });
   return observable;
+}
+
+}  // namespace
+
+std::vector<uint8_t> observableFromViewpoints(const RayCaster& scene, const SurfaceSamples& samples,
+                                              const std::vector<Eigen::Vector3f>& viewpoints,
+                                              const ObservabilityConfig& config) {
+  const float tan_fov = static_cast<float>(std::tan(config.half_vertical_fov * M_PI / 180));
+  return observableFromEyes(scene, samples, viewpoints, config.max_range, config,
+                            [&](const Eigen::Vector3f& point, uint32_t v) {
+                              const Eigen::Vector3f offset = point - viewpoints[v];
+                              // A level camera turned towards the sample: its depth is the
+                              // horizontal distance.
+                              const float horizontal = std::hypot(offset.x(), offset.y());
+                              return horizontal >= config.min_range &&
+                                     horizontal <= config.max_range &&
+                                     std::abs(offset.z()) <= tan_fov * horizontal;
+                            });
+}
+
+std::vector<uint8_t> observableFromPoses(const RayCaster& scene, const SurfaceSamples& samples,
+                                         const std::vector<Eigen::Isometry3d>& T_world_optical,
+                                         const PinholeIntrinsics& k, int width, int height,
+                                         const ObservabilityConfig& config) {
+  std::vector<Eigen::Vector3f> eyes;
+  std::vector<Eigen::Isometry3f> inverses;
+  for (const auto& T : T_world_optical) {
+    eyes.push_back(T.translation().cast<float>());
+    inverses.push_back(T.inverse().cast<float>());
+  }
+  // The farthest a sample in the image can lie: max_range of depth at an image corner.
+  const double max_ray =
+      config.max_range *
+      std::sqrt(1.0 + std::pow(std::max(width, height) / std::min(k.fx, k.fy), 2));
+  return observableFromEyes(
+      scene, samples, eyes, max_ray, config, [&](const Eigen::Vector3f& point, uint32_t p) {
+        const Eigen::Vector3f q = inverses[p] * point;  // in the optical frame
+        if (q.z() < config.min_range || q.z() > config.max_range) return false;
+        const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+        return u >= -0.5 && v >= -0.5 && u <= width - 0.5 && v <= height - 0.5;
+      });
 }
 
 }  // namespace polyhedral_exploration

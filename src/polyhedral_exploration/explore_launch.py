@@ -1,0 +1,39 @@
+"""explore_sim.launch and observable_surface run as a user runs them, for the end-to-end test and
+the exploration benchmark: each launch on a ROS master of its own (a free port), so that runs
+never share a graph."""
+import os
+import socket
+import subprocess
+
+
+def free_port():
+    with socket.socket() as s:
+        s.bind(("localhost", 0))
+        return s.getsockname()[1]
+
+
+def words(values):
+    """Numbers as one launch argument: "x y z ..."."""
+    return " ".join("%.4f" % v for v in values)
+
+
+def run_explore_sim(log_path, timeout_s=None, **args):
+    """roslaunch polyhedral_exploration explore_sim.launch NAME:=VALUE ... on its own master,
+    its output to log_path; the CompletedProcess (the launch ends when the exploration does)."""
+    port = free_port()
+    env = dict(os.environ, ROS_MASTER_URI="http://localhost:%d" % port)
+    command = ["roslaunch", "-p", str(port), "polyhedral_exploration", "explore_sim.launch"] + \
+        ["%s:=%s" % kv for kv in args.items()]
+    with open(log_path, "w") as log:
+        return subprocess.run(command, env=env, stdout=log, stderr=subprocess.STDOUT,
+                              timeout=timeout_s, check=False)
+
+
+def observable_surface(scene, bounds, start, output, density=None):
+    """The ground-truth samples of `scene` observable from the free space reachable from
+    `start` (x y z) within `bounds`, written to `output` (observable_surface)."""
+    command = ["rosrun", "polyhedral_exploration", "observable_surface", "--scene", scene,
+               "--bounds", words(bounds), "--start", words(start[:3]), "--output", output]
+    if density is not None:
+        command += ["--density", str(density)]
+    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
