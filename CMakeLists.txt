@@ -36,6 +36,8 @@ include_directories(include)
 # ---- ROS-free core: Eigen, CGAL, libpng; never ROS ------------------------------------------------
 add_library(${PROJECT_NAME}_core
   src/core/atomic_file.cpp
+  src/core/block_form.cpp
+  src/core/block_operations.cpp
   src/core/block_simplification.cpp
   src/core/box_clipping.cpp
   src/core/contribution.cpp
@@ -169,6 +171,8 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_vertex_welding.cpp
     test/core/test_block_grid.cpp
     test/core/test_world_map.cpp
+    test/core/test_world_map_io.cpp
+    test/core/test_world_map_tum.cpp
     test/core/test_path_planner.cpp
     test/core/test_sim.cpp
   )
@@ -187,6 +191,7 @@ if(CATKIN_ENABLE_TESTING)
   catkin_add_gtest(test_fuzz
     test/core/test_main.cpp
     test/core/test_fuzz_inputs.cpp
+    test/core/test_fuzz_tools.cpp
     test/common/heap_meter.cpp
   )
   target_link_libraries(test_fuzz ${PROJECT_NAME}_core)
