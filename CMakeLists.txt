@@ -50,13 +50,13 @@ add_library(${PROJECT_NAME}_core
   src/core/frame_memory.cpp
   src/core/free_space_geometry.cpp
   src/core/grid_mesh.cpp
+  src/core/grid_reducer_order.cpp
+  src/core/grid_reducer_removal.cpp
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
   src/core/map_io.cpp
   src/core/map_measures.cpp
   src/core/mapping_pipeline.cpp
-  src/core/grid_reducer_order.cpp
-  src/core/grid_reducer_removal.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
   src/core/path_planner.cpp
