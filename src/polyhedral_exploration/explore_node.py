@@ -66,6 +66,8 @@ class MapperPlanner(object):
             try:
                 rospy.wait_for_service(mapper + "/" + service, timeout=timeout_s)
             except rospy.ROSException:
+                if rospy.is_shutdown():  # the launch is ending (another node failed): no reason
+                    raise ExploreError("shut down") from None
                 raise ExploreError("no mapper answering: %s/%s is not there after %g s"
                                    % (mapper, service, timeout_s)) from None
         self._plan = rospy.ServiceProxy(mapper + "/plan_path", PlanPath)
