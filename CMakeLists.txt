@@ -108,6 +108,9 @@ target_link_libraries(plan_path ${PROJECT_NAME}_tools)
 add_executable(observable_surface src/tools/observable_surface_main.cpp)
 target_link_libraries(observable_surface ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
 
+add_executable(render_frames src/tools/render_frames_main.cpp)
+target_link_libraries(render_frames ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
+
 # ---- ROS: the mapper nodelet (conversions, parameters, TF, publishing) -------------------------
 add_library(${PROJECT_NAME}_nodelets
   src/ros/mapper_nodelet.cpp src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp)
@@ -134,7 +137,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_si
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
 install(TARGETS build_map observable_surface plan_path planner_bench reduction_bench
-  scan_to_polyhedron simulator
+  render_frames scan_to_polyhedron simulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})

@@ -12,11 +12,6 @@
 namespace polyhedral_exploration {
 namespace {
 
-struct Pose {
-  double stamp;
-  Eigen::Isometry3d T_world_camera;
-};
-
 struct Row {
   int line;  // 1-based line number in its file
   std::vector<std::string> words;
@@ -60,12 +55,11 @@ std::string pathInside(const std::string& folder, const std::string& where,
 
 }  // namespace
 
-TumSequence readTumSequence(const std::string& folder, double max_offset_s) {
-  const std::string depth_list = folder + "/depth.txt", truth_list = folder + "/groundtruth.txt";
-  std::vector<Pose> poses;
+std::vector<TumPose> readTumTrajectory(const std::string& path) {
+  std::vector<TumPose> poses;
   try {
-    for (const Row& row : readRows(truth_list)) {
-      const std::string where = truth_list + " line " + std::to_string(row.line);
+    for (const Row& row : readRows(path)) {
+      const std::string where = path + " line " + std::to_string(row.line);
       if (row.words.size() != 8) {
         throw std::invalid_argument(where + ": not 'timestamp tx ty tz qx qy qz qw'");
       }
@@ -78,9 +72,19 @@ TumSequence readTumSequence(const std::string& folder, double max_offset_s) {
         throw std::invalid_argument(where + ": " + error.what());
       }
     }
-    if (poses.empty()) throw std::invalid_argument(truth_list + ": no pose");
+  } catch (const std::invalid_argument& error) {
+    throw std::runtime_error(error.what());
+  }
+  if (poses.empty()) throw std::runtime_error(path + ": no pose");
+  return poses;
+}
+
+TumSequence readTumSequence(const std::string& folder, double max_offset_s) {
+  const std::string depth_list = folder + "/depth.txt", truth_list = folder + "/groundtruth.txt";
+  std::vector<TumPose> poses = readTumTrajectory(truth_list);
+  try {
     std::sort(poses.begin(), poses.end(),
-              [](const Pose& a, const Pose& b) { return a.stamp < b.stamp; });
+              [](const TumPose& a, const TumPose& b) { return a.stamp < b.stamp; });
     TumSequence sequence;
     for (const Row& row : readRows(depth_list)) {
       const std::string where = depth_list + " line " + std::to_string(row.line);
@@ -88,8 +92,8 @@ TumSequence readTumSequence(const std::string& folder, double max_offset_s) {
       const double stamp = stampOf(where, row.words[0]);
       const std::string depth_path = pathInside(folder, where, row.words[1]);
       const auto after = std::lower_bound(poses.begin(), poses.end(), stamp,
-                                          [](const Pose& p, double s) { return p.stamp < s; });
-      const Pose* nearest = nullptr;
+                                          [](const TumPose& p, double s) { return p.stamp < s; });
+      const TumPose* nearest = nullptr;
       if (after != poses.end()) nearest = &*after;
       if (after != poses.begin() &&
           (nearest == nullptr || stamp - (after - 1)->stamp < nearest->stamp - stamp)) {

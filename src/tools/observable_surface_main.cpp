@@ -5,16 +5,15 @@
 #include <getopt.h>
 
 #include <cstdio>
-#include <fstream>
 #include <iostream>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "polyhedral_exploration/core/atomic_file.h"
-#include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/sim/observability.h"
 #include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/core/tum_dataset.h"
 #include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
 #include "polyhedral_exploration/tools/json_writer.h"
@@ -200,35 +199,6 @@ Arguments parseArguments(int argc, char** argv) {
   return args;
 }
 
-// The camera's optical-frame poses of a TUM trajectory (every stride-th).
-std::vector<Eigen::Isometry3d> readTrajectory(const std::string& path, int stride) {
-  std::ifstream in(path);
-  if (!in) throw std::runtime_error(path + ": cannot read");
-  std::vector<Eigen::Isometry3d> poses;
-  int line_number = 0, row = 0;
-  for (std::string line; std::getline(in, line);) {
-    ++line_number;
-    if (line.empty() || line[0] == '#') continue;
-    std::istringstream words(line);
-    std::vector<double> v;
-    const std::string where = path + " line " + std::to_string(line_number);
-    try {
-      for (std::string word; words >> word;) v.push_back(pe::parseFiniteNumber(where, word));
-      if (v.size() != 8)
-        throw std::invalid_argument(where + ": not 'timestamp tx ty tz qx qy qz qw'");
-      const Eigen::Isometry3d pose =
-          pe::poseFromTranslationQuaternion(v[1], v[2], v[3], v[4], v[5], v[6], v[7]);
-      if (row++ % stride == 0) poses.push_back(pose);
-    } catch (const std::invalid_argument& error) {
-      throw std::runtime_error(std::string(error.what()).rfind(path, 0) == 0
-                                   ? error.what()
-                                   : where + ": " + error.what());
-    }
-  }
-  if (poses.empty()) throw std::runtime_error(path + ": no pose");
-  return poses;
-}
-
 int run(const Arguments& args) {
   pe::StageClock clock;
   pe::SceneMesh scene = pe::readSceneMesh(args.scene);
@@ -249,7 +219,11 @@ int run(const Arguments& args) {
     views = viewpoints.size();
     observable = pe::observableFromViewpoints(caster, samples, viewpoints, args.config);
   } else {
-    const auto poses = readTrajectory(args.trajectory, args.stride);
+    std::vector<Eigen::Isometry3d> poses;
+    const auto trajectory = pe::readTumTrajectory(args.trajectory);
+    for (size_t i = 0; i < trajectory.size(); i += args.stride) {
+      poses.push_back(trajectory[i].T_world_camera);
+    }
     views = poses.size();
     observable = pe::observableFromPoses(caster, samples, poses, pe::PinholeIntrinsics(), 640, 480,
                                          args.config);

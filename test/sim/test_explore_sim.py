@@ -4,6 +4,7 @@ launch's bad inputs (a missing scene, a start in an obstacle, bounds without the
 one clear line each."""
 import json
 import re
+import subprocess
 
 import numpy as np
 import pytest
@@ -61,6 +62,19 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     assert evaluate(triangles, observable[walls], samples)["completion_ratio"] > 0.85, \
         "most of the room's walls observed"
     assert evaluate(triangles, observable, samples)["completion_ratio"] > 0.6
+
+    # The run replays offline: its first frames rendered again along trajectory.txt, mapped by
+    # build_map.
+    first = tmp_path / "first.txt"
+    first.write_text("".join((out / "trajectory.txt").read_text().splitlines(True)[:22]))
+    frames = tmp_path / "frames"
+    subprocess.run(["rosrun", "polyhedral_exploration", "render_frames", "--scene", scene,
+                    "--trajectory", str(first), "--output", str(frames)], check=True)
+    assert len(list((frames / "depth").glob("*.png"))) == 20
+    subprocess.run(["rosrun", "polyhedral_exploration", "build_map", str(frames), "--output",
+                    str(tmp_path / "replay.ply"), "--stats", str(tmp_path / "replay.jsonl")],
+                   check=True, stdout=subprocess.DEVNULL)
+    assert len(read_map_obstacles(str(tmp_path / "replay.ply"))) > 0
 
 
 def one_fatal_line(text, pattern):

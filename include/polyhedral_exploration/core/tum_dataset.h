@@ -20,6 +20,16 @@ struct TumSequence {
   int frames_without_pose = 0;   // depth frames with no ground truth within the tolerance
 };
 
+struct TumPose {
+  double stamp = 0.0;                                                // seconds, positive
+  Eigen::Isometry3d T_world_camera = Eigen::Isometry3d::Identity();  // optical frame
+};
+
+// The poses of a TUM trajectory file ('timestamp tx ty tz qx qy qz qw' lines, '#' comments), in
+// file order: groundtruth.txt, or the trajectory.txt an exploration writes. Throws
+// std::runtime_error naming the file, the line and the reason; also for a file without a pose.
+std::vector<TumPose> readTumTrajectory(const std::string& path);
+
 // Reads depth.txt and groundtruth.txt of `folder` and gives every depth frame the ground-truth
 // pose nearest in time, if within max_offset_s (0.02 s, as the benchmark's associate.py). Every
 // timestamp must be a finite positive number, every pose finite with a unit quaternion, every
