@@ -6,3 +6,9 @@ blacklist_radius: 0.5         # metres: frontier faces this near a blacklisted f
 min_frontier_area: 0.05       # square metres: smaller frontier faces are no goals
 keyframe_distance: 0.3        # metres: a robot moving 0.1 m a frame would union every frame
 keyframe_angle: 20.0          # degrees (the news rule still takes a view that sees past the map)
+# A Kinect sees nothing nearer than 0.5 m or edge-on; the scan re-projects what it misses to the
+# frontier distance. Frames from beside a wall (passing a door) are not unioned, and missing data
+# beside measurements closes at the nearest of them: no free space claimed through a wall.
+sensor_clearance: 0.5         # metres
+bound_missing_within: 640     # pixels: a whole row or column
+bound_missing_nearest: true

@@ -14,6 +14,7 @@ max_depth: 20.0               # metres: farther depths count as missing
 fill_holes: 64                # fill missing-data components of at most this many pixels
 bound_enclosed_missing: false # true: missing data inside the frame at the depth around it
 bound_missing_within: 32      # pixels: missing data this near measurements at the depth there
+bound_missing_nearest: false  # true: ... at the nearest depth next to it in its row and column
 occlusion_angle: 89.0         # degrees: faces seen more grazing are frontier-occlusion
 occlusion_min_faces: 40       # ... in connected groups of at least this many faces
 max_type_change: 0.01         # share of faces whose type the reduction may change
@@ -43,6 +44,7 @@ keyframe_news_fraction: 0.05  # ... or when this share of its depth points lies 
 union_retries: 5              # retries of a failed union with a perturbed scan
 max_coordinate: 10000.0       # metres: scans and poses farther from the world origin are refused
 integration_timeout: 10.0     # seconds: a frame's integration running longer is abandoned (0: no limit)
+sensor_clearance: 0.0         # metres: frames whose sensor is nearer an observed obstacle are not unioned
 
 # Planner (thesis -t)
 use_tetra_planner: true       # plan from the camera to the nearest reachable frontier each frame

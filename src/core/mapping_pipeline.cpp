@@ -73,6 +73,20 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
     report.status = "ok: " + known_view;
     return report;
   }
+  if (map_config.sensor_clearance > 0.0 && !map_.empty()) {
+    const double clearance =
+        map_.obstacleDistance(T_world_camera.translation(), map_config.sensor_clearance);
+    if (clearance < map_config.sensor_clearance) {
+      char near[160];
+      std::snprintf(near, sizeof(near),
+                    "ok: not unioned, the sensor is %.2f m from an obstacle (sensor_clearance "
+                    "%.2f m)",
+                    clearance, map_config.sensor_clearance);
+      report.ok = true;
+      report.status = near;
+      return report;
+    }
+  }
   const DepthImage& image = depth();
   if (image.width < 2 || image.height < 2 || image.width > kMaxDepthImageSide ||
       image.height > kMaxDepthImageSide ||

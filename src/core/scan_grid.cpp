@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstddef>
 #include <cstdio>
 #include <limits>
 #include <stdexcept>
@@ -162,6 +163,43 @@ std::vector<float> deepestKnownNearby(int width, int height, int radius,
   return deepest;
 }
 
+// For every pixel: the smallest depth among the nearest known pixels to its left, right, above and
+// below (each within `radius` pixels along its row or column), or NaN where there is none.
+// `depth` holds the cropped grid, NaN where missing.
+std::vector<float> nearestKnownAround(int width, int height, int radius,
+                                      const std::vector<float>& depth) {
+  std::vector<float> nearest(depth.size(), std::numeric_limits<float>::infinity());
+  // One sweep along a line (count values, stride apart) in one direction: each value takes the
+  // smallest of itself and the last known depth, if that lies within `radius`.
+  auto sweep = [&](size_t first, int count, std::ptrdiff_t stride) {
+    float last = 0.0f;
+    int since = radius + 1;  // values since the last known depth
+    for (int i = 0; i < count; ++i) {
+      const size_t at = static_cast<size_t>(static_cast<std::ptrdiff_t>(first) + i * stride);
+      if (std::isfinite(depth[at])) {
+        last = depth[at];
+        since = 0;
+      } else if (++since <= radius) {
+        nearest[at] = std::min(nearest[at], last);
+      }
+    }
+  };
+  for (int row = 0; row < height; ++row) {
+    const size_t begin = static_cast<size_t>(row) * width;
+    sweep(begin, width, 1);
+    sweep(begin + width - 1, width, -1);
+  }
+  for (int col = 0; col < width; ++col) {
+    sweep(static_cast<size_t>(col), height, width);
+    sweep(static_cast<size_t>(height - 1) * width + col, height,
+          -static_cast<std::ptrdiff_t>(width));
+  }
+  for (float& z : nearest) {
+    if (std::isinf(z)) z = std::numeric_limits<float>::quiet_NaN();
+  }
+  return nearest;
+}
+
 // Moves the window's edges inwards past every dead line (at least kDeadLineMissingShare of its
 // pixels missing), one side after another until none of the four edges is dead, keeping at least
 // 2 x 2 pixels. measured(col, row) says whether a frame pixel has depth.
@@ -239,7 +277,9 @@ ScanGrid prepareScanGrid(const DepthImage& depth, const PinholeIntrinsics& intri
   std::vector<float> nearby_depth;
   if (config.bound_missing_within > 0) {
     nearby_depth =
-        deepestKnownNearby(grid.width, grid.height, config.bound_missing_within, cropped);
+        config.bound_missing_nearest
+            ? nearestKnownAround(grid.width, grid.height, config.bound_missing_within, cropped)
+            : deepestKnownNearby(grid.width, grid.height, config.bound_missing_within, cropped);
   }
   const float frontier_distance = static_cast<float>(config.frontier_distance);
   for (int row = 0; row < grid.height; ++row) {

@@ -60,6 +60,7 @@ void WorldMapConfig::validate() const {
   requireInRange("union_retries", union_retries, closedRange(0, 10));
   requireInRange("max_coordinate", max_coordinate, aboveRange(0.0, 1e7), "m");
   requireInRange("integration_timeout", integration_timeout, closedRange(0.0, 3600.0), "s");
+  requireInRange("sensor_clearance", sensor_clearance, closedRange(0.0, 100.0), "m");
 }
 
 WorldMap::WorldMap(const WorldMapConfig& config) : config_(config) { config_.validate(); }
@@ -176,6 +177,29 @@ struct WorldMap::BlockIndex {
     return !near || (sample.observed && isFrontier(faceTypeOf(*mesh, nearest.second)));
   }
 };
+
+double WorldMap::obstacleDistance(const Eigen::Vector3d& p, double within) const {
+  const BlockGrid grid = this->grid();
+  const BlockKey lo = grid.keyOf(p.x() - within, p.y() - within, p.z() - within),
+                 hi = grid.keyOf(p.x() + within, p.y() + within, p.z() + within);
+  const Kernel::Point_3 point(p.x(), p.y(), p.z());
+  double best_squared = within * within;
+  for (const auto& [key, block] : blocks_) {
+    if (key.x < lo.x || key.x > hi.x || key.y < lo.y || key.y > hi.y || key.z < lo.z ||
+        key.z > hi.z) {
+      continue;
+    }
+    for (const auto f : block.faces()) {
+      if (faceTypeOf(block, f) != FaceType::kObstacle) continue;
+      const auto h = block.halfedge(f);
+      const Kernel::Triangle_3 triangle(block.point(block.source(h)), block.point(block.target(h)),
+                                        block.point(block.target(block.next(h))));
+      best_squared =
+          std::min(best_squared, CGAL::to_double(CGAL::squared_distance(point, triangle)));
+    }
+  }
+  return std::sqrt(best_squared);
+}
 
 const WorldMap::BlockIndex& WorldMap::indexOf(const BlockKey& key) const {
   auto& index = indices_[key];

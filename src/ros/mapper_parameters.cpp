@@ -51,6 +51,7 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   read(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
   scan.bound_missing_within_given =
       read(nh, "bound_missing_within", &c.preparation.bound_missing_within);
+  read(nh, "bound_missing_nearest", &c.preparation.bound_missing_nearest);
   scan.crop_dead_border_given = read(nh, "crop_dead_border", &c.preparation.crop_dead_border);
   readDouble(nh, "occlusion_angle", &c.typing.occlusion_angle);
   read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);

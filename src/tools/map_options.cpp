@@ -49,6 +49,9 @@ const MapSwitch kMapSwitches[] = {
      "scans and poses farther than this from the world origin (metres, any axis) are refused"},
     {"integration-timeout", &WorldMapConfig::integration_timeout,
      "a frame's integration still running after this many seconds is abandoned; 0 = no limit"},
+    {"sensor-clearance", &WorldMapConfig::sensor_clearance,
+     "a frame whose sensor lies nearer than this (metres) to an observed obstacle is not "
+     "unioned; 0 = every frame"},
     {"union-retries", nullptr, "retries of a failed union with a slightly shrunk scan"},
 };
 constexpr int kMapSwitchCount = sizeof(kMapSwitches) / sizeof(kMapSwitches[0]);

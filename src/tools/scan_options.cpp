@@ -29,6 +29,7 @@ enum LongOnly {
   kFillHoles,
   kBoundEnclosedMissing,
   kBoundMissingWithin,
+  kBoundMissingNearest,
   kCropDeadBorder,
   kOcclusionMinFaces,
 };
@@ -85,6 +86,7 @@ void appendScanLongOptions(std::vector<option>* options) {
       {"fill-holes", required_argument, nullptr, kFillHoles},
       {"bound-enclosed-missing", required_argument, nullptr, kBoundEnclosedMissing},
       {"bound-missing-within", required_argument, nullptr, kBoundMissingWithin},
+      {"bound-missing-nearest", required_argument, nullptr, kBoundMissingNearest},
       {"crop-dead-border", required_argument, nullptr, kCropDeadBorder},
       {"occlusion-min-faces", required_argument, nullptr, kOcclusionMinFaces},
   };
@@ -153,6 +155,10 @@ bool applyScanOption(int code, const char* argument, ScanOptions* options) {
     case kBoundMissingWithin:
       config.preparation.bound_missing_within = parseIntOption("--bound-missing-within", argument);
       options->bound_missing_within_given = true;
+      return true;
+    case kBoundMissingNearest:
+      config.preparation.bound_missing_nearest =
+          parseFlagOption("--bound-missing-nearest", argument);
       return true;
     case kCropDeadBorder:
       config.preparation.crop_dead_border = parseFlagOption("--crop-dead-border", argument);
@@ -275,6 +281,11 @@ std::string scanOptionsHelp() {
          "                            re-projected to the deepest depth there (default " +
          std::to_string(c.preparation.bound_missing_within) + "; 0 = off; for maps " +
          std::to_string(kMapScanBoundMissingWithin) +
+         ")\n"
+         "      --bound-missing-nearest 0|1  1: ... to the nearest of the measured depths next\n"
+         "                            to them in their row and column, not the deepest in the\n"
+         "                            window (default " +
+         std::to_string(c.preparation.bound_missing_nearest ? 1 : 0) +
          ")\n"
          "      --crop-dead-border 0|1  1: also cut edge rows and columns that are at least 90%\n"
          "                            missing (default " +

@@ -190,6 +190,7 @@ int run(const Arguments& args) {
         .field("fill_holes", cfg.preparation.fill_holes)
         .field("bound_enclosed_missing", cfg.preparation.bound_enclosed_missing)
         .field("bound_missing_within", cfg.preparation.bound_missing_within)
+        .field("bound_missing_nearest", cfg.preparation.bound_missing_nearest)
         .field("connect_origin", cfg.connect_origin)
         .field("frontier_distance", cfg.preparation.frontier_distance)
         .field("method", cfg.reduction.method)

@@ -65,6 +65,7 @@ std::map<std::string, double> mapScanDefaults() {
       {"fill_holes", c.preparation.fill_holes},
       {"bound_enclosed_missing", c.preparation.bound_enclosed_missing},
       {"bound_missing_within", c.preparation.bound_missing_within},
+      {"bound_missing_nearest", c.preparation.bound_missing_nearest},
       {"connect_origin", c.connect_origin},
       {"method", c.reduction.method},
       {"target_faces", c.reduction.target_faces},

@@ -90,9 +90,12 @@ TEST(ScanGrid, AFrameWithoutDepthIsRejectedAfterCuttingItsDeadBorder) {
   }
 }
 
-TEST(ScanGrid, MissingDataNearMeasurementsTakesTheDeepestDepthAround) {
-  // A near plane (1 m) left of a far one (2 m) with a shadow band of 4 missing columns between
-  // them, and a wide missing region on the right, touching the border.
+namespace {
+
+// 80 x 30 pixels: a near plane (1 m) left of a far one (2 m) with a shadow band of 4 missing
+// columns between them (20-23), and a wide missing region on the right (50-79), touching the
+// border.
+pe::DepthImage nearFarAndMissing() {
   const int w = 80, h = 30;
   pe::DepthImage depth = pe::testing::planeDepth(w, h, 1.0f);
   for (int row = 0; row < h; ++row) {
@@ -102,6 +105,14 @@ TEST(ScanGrid, MissingDataNearMeasurementsTakesTheDeepestDepthAround) {
       if ((col >= 20 && col < 24) || col >= 50) z = kMissing;
     }
   }
+  return depth;
+}
+
+}  // namespace
+
+TEST(ScanGrid, MissingDataNearMeasurementsTakesTheDeepestDepthAround) {
+  const int w = 80, h = 30;
+  const pe::DepthImage depth = nearFarAndMissing();
   const pe::PinholeIntrinsics k = centredIntrinsics(depth);
   pe::ScanPreparationConfig prep;
   prep.fill_holes = 0;
@@ -130,6 +141,34 @@ TEST(ScanGrid, MissingDataNearMeasurementsTakesTheDeepestDepthAround) {
   const pe::ScanGrid thesis = pe::prepareScanGrid(depth, k, prep);
   EXPECT_NEAR(thesis.points_camera[thesis.index(21, 10)].z(), 1.5f, 1e-5);
   EXPECT_NEAR(thesis.points_camera[thesis.index(52, 10)].z(), 1.5f, 1e-5);
+}
+
+// A band of missing data between a near and a far surface (an edge-on wall) closes at the near one
+// with bound_missing_nearest; missing data with a measurement above or below takes the nearer of
+// those too; beyond the radius in every direction, the frontier distance.
+TEST(ScanGrid, BoundsMissingDataAtTheNearestDepthAroundIt) {
+  const int h = 30;
+  pe::DepthImage depth = nearFarAndMissing();
+  for (int col = 70; col < 80; ++col) depth.depth_m[col] = 0.8f;  // near, above the right region
+  pe::ScanPreparationConfig prep;
+  prep.fill_holes = 0;
+  prep.frontier_distance = 4.0;
+  prep.bound_missing_within = 6;
+  prep.bound_missing_nearest = true;
+  const pe::ScanGrid grid = pe::prepareScanGrid(depth, centredIntrinsics(depth), prep);
+  auto z = [&](int col, int row) { return grid.points_camera[grid.index(col, row)].z(); };
+  for (int row = 0; row < h; ++row) {
+    for (int col = 20; col < 24; ++col) EXPECT_NEAR(z(col, row), 1.0f, 1e-5) << col << ", " << row;
+  }
+  EXPECT_NEAR(z(53, 15), 2.0f, 1e-5);  // 4 px right of the 2 m surface
+  EXPECT_NEAR(z(60, 15), 4.0f, 1e-5);  // nothing within 6 px
+  EXPECT_NEAR(z(75, 5), 0.8f, 1e-5);   // 5 px below the 0.8 m row
+  EXPECT_NEAR(z(75, 7), 4.0f, 1e-5);   // 7 px below it
+  EXPECT_NEAR(z(52, 3), 2.0f, 1e-5);   // the 2 m surface to the left, nothing above within 6 px
+  // The default rule takes the deepest depth in the window: the band at the far surface's.
+  prep.bound_missing_nearest = false;
+  const pe::ScanGrid deepest = pe::prepareScanGrid(depth, centredIntrinsics(depth), prep);
+  EXPECT_NEAR(deepest.points_camera[deepest.index(21, 10)].z(), 2.0f, 1e-5);
 }
 
 TEST(ScanGrid, RejectsANegativeRadius) {

@@ -546,6 +546,46 @@ TEST(WorldMap, ShareOutsideFreeSpaceCountsPointsBeyondTheTolerance) {
   EXPECT_EQ(map.shareOutsideFreeSpace({}), 0.0);
 }
 
+TEST(WorldMap, ObstacleDistanceIsTheDistanceToTheNearestObservedFace) {
+  WorldMap map;
+  const auto types = allOf(FaceType::kObstacle);
+  ASSERT_TRUE(map.integrate(boxPolyhedron({0.0, 0.0, 0.0}, {1.0, 1.0, 1.0}, types),
+                            Eigen::Isometry3d::Identity())
+                  .ok);
+  EXPECT_NEAR(map.obstacleDistance({0.5, 0.5, 0.5}, 2.0), 0.5, 1e-9);
+  EXPECT_NEAR(map.obstacleDistance({0.5, 0.5, 0.8}, 2.0), 0.2, 1e-9);
+  EXPECT_NEAR(map.obstacleDistance({1.3, 0.5, 0.5}, 2.0), 0.3, 1e-9);
+  EXPECT_EQ(map.obstacleDistance({0.5, 0.5, 0.5}, 0.1), 0.1) << "none within 0.1 m";
+  EXPECT_EQ(WorldMap().obstacleDistance({0.5, 0.5, 0.5}, 1.0), 1.0) << "an empty map";
+}
+
+// A frame from nearer than sensor_clearance to an observed obstacle is not unioned (its missing
+// data may hide a surface the sensor is too near to see); the same frame from farther is.
+TEST(MappingPipeline, AFrameFromBesideAnObstacleIsNotUnioned) {
+  RoomScans room;
+  room.scene.room = {{-3.0, -1.5, -2.0}, {1.5, 1.5, 2.0}};
+  room.scene.obstacles.clear();
+  const Eigen::Isometry3d T = testing::lookAlongX(Eigen::Vector3d::Zero()),
+                          T_near = testing::lookAlongX(Eigen::Vector3d(1.1, 0.0, 0.0)),
+                          T_turned = testing::lookAlongX(Eigen::Vector3d(-1.0, 0.0, 0.0));
+  auto frame = [&](const Eigen::Isometry3d& pose) {
+    return testing::renderDepth(room.scene, pose, room.intrinsics, 160, 120);
+  };
+  WorldMapConfig config;
+  config.sensor_clearance = 0.5;
+  MappingPipeline pipeline(room.config, WorldMap(config));
+  ASSERT_TRUE(pipeline.process(frame(T), room.intrinsics, T).integration.keyframe);
+  const int faces = pipeline.map().size().faces;
+  // 0.4 m from the room's wall at x = 1.5, which the first frame saw.
+  ASSERT_LT(pipeline.map().obstacleDistance(T_near.translation(), 1.0), 0.5);
+  const FrameReport near = pipeline.process(frame(T_near), room.intrinsics, T_near);
+  EXPECT_TRUE(near.ok && !near.scanned) << near.status;
+  EXPECT_NE(near.status.find("sensor_clearance"), std::string::npos) << near.status;
+  EXPECT_EQ(pipeline.map().size().faces, faces);
+  const FrameReport far = pipeline.process(frame(T_turned), room.intrinsics, T_turned);
+  EXPECT_TRUE(far.ok && far.scanned) << far.status;
+}
+
 // The bar is no failed union at all; today none of these 100 scans is rejected, but at times one
 // was (the exact union left block-wall faces a few nanometres off their wall, which rounding and
 // every retry kept crossing). A rejected scan must leave the map valid, which is what this test

@@ -40,6 +40,13 @@ struct ScanPreparationConfig {
   // many views pile up into spikes. Missing data farther from any measurement (the sensor's dead
   // border, open views) keeps the frontier distance. 0 (default): the thesis's rule.
   int bound_missing_within = 0;
+  // true: a missing pixel bounded by bound_missing_within takes the smallest depth among the
+  // nearest measured pixels left, right, above and below it in its row and column (each within
+  // bound_missing_within pixels), not the largest in its window. A surface seen edge-on or from
+  // nearer than the sensor's range between a near and a far one then closes at the near one, so
+  // that no free space is claimed through it: the rule for maps a robot plans its paths in.
+  // false (default): the largest depth in the window (bound_missing_within).
+  bool bound_missing_nearest = false;
   // After the crop, also cut the rows and columns at the frame's edges in which at least
   // kDeadLineMissingShare of the pixels are missing: the dead border that depth-to-colour
   // registration leaves (freiburg1 frames: ~36 rows at the top, ~45 columns at the right). It is

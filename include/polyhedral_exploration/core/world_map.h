@@ -147,6 +147,12 @@ struct WorldMapConfig {
   // left exactly as it was, and the frame reported as such; 0: no limit. Far above a keyframe's
   // cost (docs/map.md), it only stops work that would otherwise hang the mapper.
   double integration_timeout = 10.0;
+  // Metres: a frame whose sensor lies nearer than this to an observed obstacle of the map is not
+  // unioned. A Kinect sees nothing nearer than its minimum range (0.5 m) and nothing edge-on, and
+  // the scan re-projects what it misses to the frontier distance: from a doorway, beside the wall
+  // it passes, that claims free space through the wall, which no later view takes back (the map's
+  // free space only grows). 0 (default): every frame.
+  double sensor_clearance = 0.0;
   // Evaluation: measure how far each re-simplification after a union moved the observed surface
   // (IntegrationReport::simplification_*; build_map --measure-simplification). Slow (on the shipped
   // frames, ~4 s against ~1.5 s for all the unions); changes nothing; off in operation.
@@ -251,6 +257,9 @@ class WorldMap {
   // free space by more than change_tolerance: a point in no block counts as outside, one in a full
   // block as inside. 0 for no points. Throws DeadlineExceeded past integration_timeout.
   double shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const;
+  // Metres from p to the nearest observed obstacle face of the map, if nearer than `within`;
+  // otherwise `within`.
+  double obstacleDistance(const Eigen::Vector3d& p, double within) const;
 
   // Counts and memory only (cheap: no areas or volume).
   MapStats size() const;
