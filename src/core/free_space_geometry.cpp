@@ -24,6 +24,17 @@ double squaredDistance(const Kernel::Segment_3& s, const Kernel::Triangle_3& t) 
   return best;
 }
 
+// Whether the unknown beyond a frontier face (its outward normal: blocks are oriented out of the
+// free space) lies below it, within kHiddenBelowAngleDeg of straight down.
+bool hidesBelow(const Kernel::Triangle_3& triangle) {
+  const Kernel::Vector_3 normal =
+      CGAL::cross_product(triangle[1] - triangle[0], triangle[2] - triangle[0]);
+  const double length = std::sqrt(CGAL::to_double(normal.squared_length()));
+  return length > 0.0 &&
+         CGAL::to_double(normal.z()) <
+             -std::cos(FreeSpaceGeometry::kHiddenBelowAngleDeg * M_PI / 180.0) * length;
+}
+
 }  // namespace
 
 struct FreeSpaceGeometry::BlockInside {
@@ -37,7 +48,7 @@ struct FreeSpaceGeometry::BlockInside {
 };
 
 FreeSpaceGeometry::FreeSpaceGeometry(const WorldMap& map) : grid_(map.grid()) {
-  std::vector<Triangle>& frontier_triangles = frontier_triangles_;
+  std::vector<Triangle> other_frontiers;  // in the surface, not in the clearance
   for (const auto& entry : map.blocks()) {
     const SurfaceMesh& mesh = entry.second;
     for (auto f : mesh.faces()) {
@@ -47,13 +58,21 @@ FreeSpaceGeometry::FreeSpaceGeometry(const WorldMap& map) : grid_(map.grid()) {
       const Triangle triangle(mesh.point(mesh.source(h)), mesh.point(mesh.target(h)),
                               mesh.point(mesh.target(mesh.next(h))));
       if (triangle.is_degenerate()) continue;
-      (type == FaceType::kObstacle ? obstacle_triangles_ : frontier_triangles).push_back(triangle);
+      if (type == FaceType::kObstacle) {
+        obstacle_triangles_.push_back(triangle);
+      } else if (type != FaceType::kFrontierSide && hidesBelow(triangle)) {
+        frontier_triangles_.push_back(triangle);
+      } else {
+        other_frontiers.push_back(triangle);
+      }
     }
     blocks_.emplace(entry.first, std::make_unique<BlockInside>(mesh));
   }
   surface_triangles_ = obstacle_triangles_;
-  surface_triangles_.insert(surface_triangles_.end(), frontier_triangles.begin(),
-                            frontier_triangles.end());
+  surface_triangles_.insert(surface_triangles_.end(), frontier_triangles_.begin(),
+                            frontier_triangles_.end());
+  surface_triangles_.insert(surface_triangles_.end(), other_frontiers.begin(),
+                            other_frontiers.end());
   obstacle_tree_.insert(obstacle_triangles_.begin(), obstacle_triangles_.end());
   frontier_tree_.insert(frontier_triangles_.begin(), frontier_triangles_.end());
   surface_tree_.insert(surface_triangles_.begin(), surface_triangles_.end());

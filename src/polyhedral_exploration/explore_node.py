@@ -72,8 +72,10 @@ class MapperPlanner(object):
                                    % (mapper, service, timeout_s)) from None
         self._plan = rospy.ServiceProxy(mapper + "/plan_path", PlanPath)
         self.plan_ms = []
-        # Metres the paths the robot follows keep from frontier faces (PlanPath.frontier_clearance).
-        self.frontier_clearance = float(rospy.get_param("~frontier_clearance", 0.1))
+        # Metres the paths the robot follows keep from the frontiers with the unknown below them
+        # (PlanPath.frontier_clearance): the simulated robot's 0.2 m and a margin, so that it never
+        # flies into the unknown over furniture it has only seen from below.
+        self.frontier_clearance = float(rospy.get_param("~frontier_clearance", 0.25))
 
     def _call(self, start, goal=None, bounds=(), blacklist=(), frontier_clearance=0.0):
         request = dict(start=point_msg(start), to_goal=goal is not None,
@@ -95,7 +97,8 @@ class MapperPlanner(object):
                     answer.frontiers_unreached, (n.x, n.y, n.z) if frontier else None)
 
     def nearest_frontier(self, start, bounds, blacklist):
-        return self._call(start, bounds=bounds, blacklist=blacklist)
+        return self._call(start, bounds=bounds, blacklist=blacklist,
+                          frontier_clearance=self.frontier_clearance)
 
     def path_to(self, start, goal):
         return self._call(start, goal=goal, frontier_clearance=self.frontier_clearance)

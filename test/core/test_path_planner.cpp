@@ -267,6 +267,30 @@ TEST(PathPlanner, GoalFiltersAndBlacklist) {
   EXPECT_EQ(planner.plan(request).goal_type, "none");
 }
 
+// frontier_clearance keeps paths away from the frontiers with the unknown below them (the top of
+// what lies below the camera's view is never seen), not from those facing up or sideways or from
+// the views' side faces: a level camera's own path runs along those.
+TEST(PathPlanner, FrontierClearanceKeepsAwayFromTheUnknownBelow) {
+  // A room 4 x 1.2 x 1.6 m: an occlusion frontier below (z = 0), a view's side face above (z
+  // = 1.6), an occlusion frontier at one long side (y = 0).
+  auto types = allOf(kObstacle);
+  types[4] = FaceType::kFrontierOcclusion;
+  types[5] = FaceType::kFrontierSide;
+  types[2] = FaceType::kFrontierOcclusion;
+  const WorldMap map = mapOfBoxes({boxPolyhedron({0, 0, 0}, {4, 1.2, 1.6}, types)});
+  const PathPlanner planner(map);
+  PlanRequest request = startingAt(Vec(0.5, 0.6, 1.2));
+  request.has_goal = true;
+  request.goal = Vec(3.5, 0.6, 1.2);
+  request.frontier_clearance = 1.1;  // z >= 1.1 from the floor's occlusion; y and z < 1.6 free
+  const PlanResult result = planner.plan(request);
+  ASSERT_EQ(result.goal_type, "point") << result.message;
+  for (const Vec& p : result.path) EXPECT_GE(p.z(), 1.1 - 1e-6) << p.transpose();
+  // 1.7 m from the floor: nowhere in the room.
+  request.frontier_clearance = 1.7;
+  EXPECT_EQ(planner.plan(request).goal_type, "none");
+}
+
 TEST(PathPlanner, RejectsBadConfigAndBadRequests) {
   const WorldMap map = lCorridor();
   PlannerConfig config;

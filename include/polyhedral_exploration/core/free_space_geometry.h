@@ -34,8 +34,15 @@ class FreeSpaceGeometry {
   bool segmentInside(const Eigen::Vector3d& a, const Eigen::Vector3d& b) const;
 
   // Which faces a clearance keeps away from: the obstacles (observed surface) or the frontiers
-  // (where the known free space ends: the unknown beyond may hold obstacles too).
+  // with the unknown below them (far and occlusion frontiers facing down, within
+  // kHiddenBelowAngleDeg): the top of what lies below a level camera's view, furniture seen only
+  // from below, is never observed, and the unknown over it is all the map knows of it. Frontiers
+  // facing sideways (past a door's edge) and the side faces of the views (the cones above and
+  // below the camera's own path) are left out: paths kept from those reach nothing.
   enum class Faces { kObstacles, kFrontiers };
+  // Degrees from straight down within which a frontier face's normal (into the unknown) counts as
+  // facing down: the faces over an unseen top lean with the rays that grazed its edge.
+  static constexpr double kHiddenBelowAngleDeg = 60.0;
 
   // Every point of the segment is at least `clearance_m` from every face of the kind (exact
   // segment-triangle distances against the faces near the segment).
@@ -44,7 +51,8 @@ class FreeSpaceGeometry {
 
   // Distance (m) from p to the nearest obstacle face; infinity when the map has none.
   double obstacleDistance(const Eigen::Vector3d& p) const;
-  // Distance (m) from p to the nearest frontier face; infinity when the map has none.
+  // Distance (m) from p to the nearest frontier face of the clearance's kind (Faces::kFrontiers);
+  // infinity when none.
   double frontierDistance(const Eigen::Vector3d& p) const;
 
   int obstacleFaces() const { return static_cast<int>(obstacle_triangles_.size()); }
@@ -57,7 +65,7 @@ class FreeSpaceGeometry {
 
   BlockGrid grid_;
   std::vector<Triangle> obstacle_triangles_;  // obstacle faces
-  std::vector<Triangle> frontier_triangles_;  // frontier faces
+  std::vector<Triangle> frontier_triangles_;  // frontiers with the unknown below (Faces)
   std::vector<Triangle> surface_triangles_;   // obstacle and frontier faces
   Tree obstacle_tree_, frontier_tree_, surface_tree_;
   std::map<BlockKey, std::unique_ptr<BlockInside>> blocks_;

@@ -66,8 +66,10 @@ struct PlanRequest {
   // default): no bounds.
   Eigen::AlignedBox3d bounds;
   static constexpr double kBeyondFrontierM = 0.1;
-  // Metres to keep from frontier faces too, besides robot_radius from obstacles: the unknown
-  // beyond a frontier may hold obstacles the sensor has not seen (for the paths a robot follows).
+  // Metres to keep from the frontier faces with the unknown below them too (far and occlusion
+  // frontiers facing down; see FreeSpaceGeometry::Faces), besides robot_radius from obstacles: the
+  // unknown there may hold the top of an obstacle the sensor has not seen (for the paths a robot
+  // follows).
   // Frontier nodes then end a path only: the last edge, into the goal frontier's node, keeps clear
   // of the obstacles alone. 0: the thesis's clearance from observed obstacles alone.
   double frontier_clearance = 0.0;
