@@ -186,6 +186,7 @@ if(CATKIN_ENABLE_TESTING)
     PE_TUM_DIR="${PE_TUM_DIR}"
     PE_SCENES_DIR="${PE_REPO_ROOT}/../shared/data/scenes"
     PE_CONFIG_DIR="${PE_REPO_ROOT}/config"
+    PE_CFG_DIR="${PE_REPO_ROOT}/cfg"
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
     PE_PLAN_PATH="$<TARGET_FILE:plan_path>"
     PE_BUILD_MAP="$<TARGET_FILE:build_map>")

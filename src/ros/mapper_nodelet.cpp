@@ -108,6 +108,16 @@ class MapperNodelet : public nodelet::Nodelet {
     } catch (const std::exception& error) {
       pipeline_->setScanConfig(params_.scan);
       ROS_WARN("mapper: reconfiguration refused, running values kept: %s", error.what());
+      // dynamic_reconfigure publishes `config` after this: the running values, for rqt to show.
+      config.target_faces = params_.scan.reduction.target_faces;
+      config.keyframe_distance = params_.map.keyframe_distance;
+      config.keyframe_angle = params_.map.keyframe_angle;
+      config.keyframe_news_fraction = params_.map.keyframe_news_fraction;
+      config.change_tolerance = params_.map.change_tolerance;
+      config.use_tetra_planner = params_.use_tetra_planner;
+      config.robot_radius = params_.planner.robot_radius;
+      config.min_frontier_area = params_.planner.min_frontier_area;
+      config.min_goal_distance = params_.planner.min_goal_distance;
       return;
     }
     params_ = next;

@@ -1,6 +1,7 @@
-// The shipped parameter file agrees with the code: every scan parameter in config/mapper.yaml has
+// The shipped parameter files agree with the code: every scan parameter in config/mapper.yaml has
 // the value build_map and the mapper nodelet use when it is not given (ScanOptions::finishForMap),
-// and is a switch of the command-line tools under the same name ('_' as '-').
+// and is a switch of the command-line tools under the same name ('_' as '-'); the live ranges of
+// cfg/Mapper.cfg are the core's, so that dynamic_reconfigure never clamps a value silently.
 #include <gtest/gtest.h>
 
 #include <array>
@@ -11,6 +12,8 @@
 #include <stdexcept>
 #include <string>
 
+#include "polyhedral_exploration/core/path_planner.h"
+#include "polyhedral_exploration/core/world_map.h"
 #include "polyhedral_exploration/tools/scan_options.h"
 
 namespace pe = polyhedral_exploration;
@@ -101,4 +104,70 @@ TEST(ConfigFiles, ScanParametersAreToolSwitchesOfTheSameName) {
     for (char& ch : option) ch = ch == '_' ? '-' : ch;
     EXPECT_NE(help.find(option + " "), std::string::npos) << option;
   }
+}
+
+namespace {
+
+// Whether the core accepts `value` for the live-reconfigurable parameter `name` (false: it throws
+// std::invalid_argument); throws std::out_of_range for a name it does not know.
+bool coreAccepts(const std::string& name, double value) {
+  pe::ScanOptions scan;
+  scan.finishForMap();
+  pe::WorldMapConfig map;
+  pe::PlannerConfig planner;
+  if (name == "target_faces") {
+    scan.config.reduction.target_faces = static_cast<int>(value);
+    scan.config.reduction.limit = 0.01;  // a face target of 0 stops at the limit
+  } else if (name == "keyframe_distance") {
+    map.keyframe_distance = value;
+  } else if (name == "keyframe_angle") {
+    map.keyframe_angle = value;
+  } else if (name == "keyframe_news_fraction") {
+    map.keyframe_news_fraction = value;
+  } else if (name == "change_tolerance") {
+    map.change_tolerance = value;
+  } else if (name == "robot_radius") {
+    planner.robot_radius = value;
+  } else if (name == "min_frontier_area") {
+    planner.min_frontier_area = value;
+  } else if (name == "min_goal_distance") {
+    planner.min_goal_distance = value;
+  } else {
+    throw std::out_of_range(name);
+  }
+  try {
+    scan.config.validate();
+    map.validate();
+    planner.validate();
+  } catch (const std::invalid_argument&) {
+    return false;
+  }
+  return true;
+}
+
+}  // namespace
+
+TEST(ConfigFiles, ReconfigureRangesAreTheCoreRanges) {
+  std::ifstream in(PE_CFG_DIR "/Mapper.cfg");
+  ASSERT_TRUE(in) << PE_CFG_DIR "/Mapper.cfg";
+  int numbers = 0;
+  for (std::string line; std::getline(in, line);) {
+    // gen.add("name", double_t, 0, "help", default, min, max)
+    if (line.rfind("gen.add(", 0) != 0 || line.find("bool_t") != std::string::npos) continue;
+    const std::string name = line.substr(9, line.find('"', 9) - 9);
+    const size_t help_end = line.rfind('"');
+    std::istringstream rest(line.substr(help_end + 2));  // past the help's quote and comma
+    double value = 0.0, min = 0.0, max = 0.0;
+    char comma = 0;
+    ASSERT_TRUE(rest >> value >> comma >> min >> comma >> max) << line;
+    ++numbers;
+    EXPECT_TRUE(coreAccepts(name, value)) << name << " default " << value;
+    EXPECT_TRUE(coreAccepts(name, min)) << name << " min " << min;
+    EXPECT_TRUE(coreAccepts(name, max)) << name << " max " << max;
+    const bool integer = line.find("int_t") != std::string::npos;
+    const double step = integer ? 1.0 : 1e-6 * std::max(1.0, std::abs(max));
+    EXPECT_FALSE(coreAccepts(name, max + step)) << name << ": the core allows more than " << max;
+    EXPECT_FALSE(coreAccepts(name, min - step)) << name << ": the core allows less than " << min;
+  }
+  EXPECT_EQ(numbers, 8);
 }
