@@ -77,11 +77,11 @@ class MapperPlanner(object):
         # flies into the unknown over furniture it has only seen from below.
         self.frontier_clearance = float(rospy.get_param("~frontier_clearance", 0.25))
 
-    def _call(self, start, goal=None, bounds=(), blacklist=(), frontier_clearance=0.0):
+    def _call(self, start, goal=None, bounds=(), blacklist=()):
         request = dict(start=point_msg(start), to_goal=goal is not None,
                        goal=point_msg(goal if goal is not None else start),
                        bounds=list(bounds), blacklist=[point_msg(p) for p in blacklist],
-                       frontier_clearance=frontier_clearance)
+                       frontier_clearance=self.frontier_clearance)
         answer = self._plan(**request)
         self.plan_ms.append(answer.plan_ms)
         if not answer.success:
@@ -97,11 +97,10 @@ class MapperPlanner(object):
                     answer.frontiers_unreached, (n.x, n.y, n.z) if frontier else None)
 
     def nearest_frontier(self, start, bounds, blacklist):
-        return self._call(start, bounds=bounds, blacklist=blacklist,
-                          frontier_clearance=self.frontier_clearance)
+        return self._call(start, bounds=bounds, blacklist=blacklist)
 
     def path_to(self, start, goal):
-        return self._call(start, goal=goal, frontier_clearance=self.frontier_clearance)
+        return self._call(start, goal=goal)
 
 
 class FrontierIndex(object):

@@ -3,10 +3,9 @@
 // of an exploration run) with the simulator's camera, and writes depth/<stamp>.png (16-bit,
 // 5000 per metre), depth.txt and groundtruth.txt, so that build_map replays the run offline.
 #include <getopt.h>
-#include <sys/stat.h>
 
-#include <cerrno>
 #include <cstdio>
+#include <filesystem>
 #include <iomanip>
 #include <iostream>
 #include <sstream>
@@ -95,12 +94,6 @@ Arguments parseArguments(int argc, char** argv) {
   return args;
 }
 
-void makeFolder(const std::string& path) {
-  if (::mkdir(path.c_str(), 0755) != 0 && errno != EEXIST) {
-    throw std::runtime_error(path + ": cannot create the folder");
-  }
-}
-
 std::string stampText(double stamp) {
   std::ostringstream text;
   text << std::fixed << std::setprecision(6) << stamp;
@@ -114,8 +107,7 @@ int run(const Arguments& args) {
   if (args.ground_plane) pe::addGroundPlane(&scene);
   const pe::RayCaster caster(scene);
   pe::DepthCamera camera(args.camera);
-  makeFolder(args.output);
-  makeFolder(args.output + "/depth");
+  std::filesystem::create_directories(args.output + "/depth");
   std::ostringstream depth_list, truth_list;
   depth_list << "# depth frames rendered by " << kProgram << " from " << args.scene << "\n";
   truth_list << "# timestamp tx ty tz qx qy qz qw (the camera's optical frame)\n";

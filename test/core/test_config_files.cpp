@@ -108,37 +108,39 @@ TEST(ConfigFiles, ScanParametersAreToolSwitchesOfTheSameName) {
 
 namespace {
 
+// The configs the live-reconfigurable parameters belong to.
+struct LiveConfigs {
+  pe::ScanOptions scan;
+  pe::WorldMapConfig map;
+  pe::PlannerConfig planner;
+};
+
 // Whether the core accepts `value` for the live-reconfigurable parameter `name` (false: it throws
 // std::invalid_argument); throws std::out_of_range for a name it does not know.
 bool coreAccepts(const std::string& name, double value) {
-  pe::ScanOptions scan;
-  scan.finishForMap();
-  pe::WorldMapConfig map;
-  pe::PlannerConfig planner;
-  if (name == "target_faces") {
-    scan.config.reduction.target_faces = static_cast<int>(value);
-    scan.config.reduction.limit = 0.01;  // a face target of 0 stops at the limit
-  } else if (name == "keyframe_distance") {
-    map.keyframe_distance = value;
-  } else if (name == "keyframe_angle") {
-    map.keyframe_angle = value;
-  } else if (name == "keyframe_news_fraction") {
-    map.keyframe_news_fraction = value;
-  } else if (name == "change_tolerance") {
-    map.change_tolerance = value;
-  } else if (name == "robot_radius") {
-    planner.robot_radius = value;
-  } else if (name == "min_frontier_area") {
-    planner.min_frontier_area = value;
-  } else if (name == "min_goal_distance") {
-    planner.min_goal_distance = value;
-  } else {
-    throw std::out_of_range(name);
-  }
+  using Set = void (*)(LiveConfigs*, double);
+  static const std::map<std::string, Set> kFields = {
+      {"target_faces",
+       [](LiveConfigs* c, double v) {
+         c->scan.config.reduction.target_faces = static_cast<int>(v);
+         c->scan.config.reduction.limit = 0.01;  // a face target of 0 stops at the limit
+       }},
+      {"keyframe_distance", [](LiveConfigs* c, double v) { c->map.keyframe_distance = v; }},
+      {"keyframe_angle", [](LiveConfigs* c, double v) { c->map.keyframe_angle = v; }},
+      {"keyframe_news_fraction",
+       [](LiveConfigs* c, double v) { c->map.keyframe_news_fraction = v; }},
+      {"change_tolerance", [](LiveConfigs* c, double v) { c->map.change_tolerance = v; }},
+      {"robot_radius", [](LiveConfigs* c, double v) { c->planner.robot_radius = v; }},
+      {"min_frontier_area", [](LiveConfigs* c, double v) { c->planner.min_frontier_area = v; }},
+      {"min_goal_distance", [](LiveConfigs* c, double v) { c->planner.min_goal_distance = v; }},
+  };
+  LiveConfigs configs;
+  configs.scan.finishForMap();
+  kFields.at(name)(&configs, value);
   try {
-    scan.config.validate();
-    map.validate();
-    planner.validate();
+    configs.scan.config.validate();
+    configs.map.validate();
+    configs.planner.validate();
   } catch (const std::invalid_argument&) {
     return false;
   }
