@@ -59,6 +59,7 @@ add_library(${PROJECT_NAME}_core
   src/core/mapping_pipeline.cpp
   src/core/mesh_reduction.cpp
   src/core/mesh_validation.cpp
+  src/core/observed_retyping.cpp
   src/core/path_planner.cpp
   src/core/pcd_io.cpp
   src/core/pinhole_intrinsics.cpp

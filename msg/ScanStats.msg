@@ -8,6 +8,7 @@ string union_status           # "ok", "ok: no new view (...)", or why the frame 
 uint32 retries                # unions redone with a perturbed scan
 uint32 welded_clusters        # clusters of vertices under 1 um apart welded in the changed blocks
 uint32 welds_refused          # such clusters left: welding would break their block's validity
+uint32 faces_retyped          # frontier faces of the map the scan observes as surface, retyped
 uint32 intersection_vertices  # vertices the unions cut (intersection curves; union time grows with them)
 uint32 unsimplified_faces     # faces of the unions' results before re-simplification
 float64 news_fraction         # share of the frame's sampled depth points outside the map's free

@@ -4,6 +4,7 @@
 #include "polyhedral_exploration/core/block_simplification.h"
 #include "polyhedral_exploration/core/box_clipping.h"
 #include "polyhedral_exploration/core/deadline.h"
+#include "polyhedral_exploration/core/observed_retyping.h"
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
 #include "polyhedral_exploration/core/triangle_crossing.h"
@@ -332,6 +333,13 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     report.validate_ms += clock.lapMs();
 
     std::vector<int8_t> vertex_news;  // see the news test below
+    // The scan's observed surface as measured (neither eroded nor settled), for retyping.
+    const ObservedSurface observed_surface(toSurfaceMesh(scan_world));
+    auto retype = [&](SurfaceMesh* block) {
+      const int count = observed_surface.retypeFrontiers(block, config_.change_tolerance);
+      report.faces_retyped += count;
+      return count;
+    };
     const CGAL::Bbox_3 box = PMP::bbox(scan);
     const double spanned =
         static_cast<double>(grid.index(box.xmax()) - grid.index(box.xmin()) + 1) *
@@ -394,7 +402,14 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
                         index.outsideDistance(p) > config_.change_tolerance;
             }
             report.validate_ms += clock.lapMs();
-            if (!extends && config_.change_tolerance > 0.0) continue;
+            if (!extends && config_.change_tolerance > 0.0) {
+              // No news for the union; the scan may still see surface where the block has a
+              // frontier (inside its free space, where the news test does not look).
+              SurfaceMesh retyped = existing->second;
+              if (retype(&retyped) > 0) changed.emplace_back(key, std::move(retyped));
+              clock.lapMs();  // counted in other_ms
+              continue;
+            }
           }
           // Union the scan's share of the block, retrying with a perturbed scan if it fails.
           SurfaceMesh merged;
@@ -447,6 +462,8 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           if (merged.is_empty()) continue;
           merged = weldedBlock(std::move(merged), key, grid, &report);
           report.validate_ms += clock.lapMs();
+          retype(&merged);
+          clock.lapMs();  // counted in other_ms
           changed.emplace_back(key, std::move(merged));
         }
       }

@@ -268,6 +268,7 @@ class MapperNodelet : public nodelet::Nodelet {
     stats.retries = report.integration.retries;
     stats.welded_clusters = report.integration.welded_clusters;
     stats.welds_refused = report.integration.welds_refused;
+    stats.faces_retyped = report.integration.faces_retyped;
     stats.intersection_vertices = report.integration.intersection_vertices;
     stats.unsimplified_faces = report.integration.unsimplified_faces;
     stats.news_fraction = report.news_fraction;

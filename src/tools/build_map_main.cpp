@@ -225,6 +225,7 @@ int run(const Arguments& args) {
           .field("clip_fallbacks", report.clip_fallbacks)
           .field("welded_clusters", report.welded_clusters)
           .field("welds_refused", report.welds_refused)
+          .field("faces_retyped", report.faces_retyped)
           .field("intersection_vertices", report.intersection_vertices)
           .field("unsimplified_faces", report.unsimplified_faces);
       // Tested only for views near a keyframe (WorldMapConfig::keyframe_news_fraction).

@@ -203,6 +203,38 @@ TEST(WorldMap, SurfaceSeenJustBehindAFrontierIsMapped) {
   expectValidBlocks(map);
 }
 
+TEST(WorldMap, AFrontierAtASurfaceSeenLaterBecomesObservedSurface) {
+  // The first view closes missing data at a wall 1.02 m away: a far frontier there. The second
+  // sees the wall at 1.0 m, inside the map's free space (no news for the union): the frontier
+  // faces within the change tolerance of it take the obstacle type, and the free space stays.
+  // Seen 0.1 m nearer (beyond the tolerance), the frontier stays.
+  auto constant = [](double d) { return [d](int, int) { return d; }; };
+  auto all = [](FaceType t) { return [t](int, int) { return t; }; };
+  const Eigen::Vector3d sensor(2.0, 2.0, 0.5), second(2.01, 1.99, 0.5);
+  for (const double seen : {1.0, 0.92}) {
+    WorldMap map(changeTestConfig());
+    ASSERT_TRUE(
+        map.integrate(viewPolyhedron(sensor, 9, constant(1.02), all(FaceType::kFrontierFar)),
+                      sensorAt(sensor))
+            .ok);
+    const MapStats before = map.stats();
+    const IntegrationReport report = map.integrate(
+        viewPolyhedron(second, 9, constant(seen), all(FaceType::kObstacle)), sensorAt(second));
+    ASSERT_TRUE(report.ok) << report.status;
+    const MapStats after = map.stats();
+    expectValidBlocks(map);
+    EXPECT_NEAR(after.volume_m3, before.volume_m3, 1e-9) << "only types change";
+    if (seen == 1.0) {
+      EXPECT_GT(report.faces_retyped, 0);
+      EXPECT_EQ(report.blocks_changed, 1);
+      EXPECT_GT(after.obstacle_area_m2, 0.9 * 1.02 * 1.02);
+    } else {
+      EXPECT_EQ(report.faces_retyped, 0);
+      EXPECT_NEAR(after.obstacle_area_m2, 0.0, 1e-12);
+    }
+  }
+}
+
 TEST(WorldMap, SurfaceSeenAgainWithinTheToleranceStaysAsMapped) {
   // The second view sees the first one's wall again with +-2 cm of noise on its left half (x < 2)
   // and 0.5 m farther on its right half. Settled, the left half does not touch the mapped wall.

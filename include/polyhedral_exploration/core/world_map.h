@@ -179,6 +179,9 @@ struct IntegrationReport {
   int clip_fallbacks = 0;           // scan pieces cut by the corefinement where clipToBox could not
   int welded_clusters = 0;          // vertex clusters under kWeldEdgeM welded (vertex_welding.h)
   int welds_refused = 0;            // clusters left: no vertex on all their walls, or invalid
+  // Frontier faces of the map that the scan observes as surface (within change_tolerance of its
+  // obstacle faces), given the obstacle type (observed_retyping.h).
+  int faces_retyped = 0;
   // The unions' results before re-simplification, summed over the changed blocks: vertices the
   // corefinement made where it cut the block with the scan's piece (the intersection curves; what
   // the union's time grows with), and faces (what the re-simplification had to reduce).
