@@ -157,6 +157,14 @@ def sample_triangles(triangles, per_m2, seed=1):
     return a[index] + u[:, None] * (b - a)[index] + w[:, None] * (c - a)[index]
 
 
+def _tree(points):
+    """A k-d tree for nearest-sample queries. Surface samples lie on a few planes, and scipy's
+    default tree (median splits, nodes shrunk to their points) answers the queries far from every
+    sample (the surface a map missed) dozens of times slower than one with sliding-midpoint
+    splits and unshrunk nodes."""
+    return cKDTree(points, balanced_tree=False, compact_nodes=False)
+
+
 def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=10000.0,
              seed=1):
     """The figures of one map against its ground truth (a dict; distances in metres)."""
@@ -169,8 +177,8 @@ def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=
         result.update(completion_ratio=0.0, completion_m=math.inf, accuracy_m=math.inf,
                       accuracy_p90_m=math.inf)
         return result
-    to_map, _ = cKDTree(map_samples).query(observable)
-    to_truth, _ = cKDTree(all_samples).query(map_samples)
+    to_map, _ = _tree(map_samples).query(observable)
+    to_truth, _ = _tree(all_samples).query(map_samples)
     result.update(completion_ratio=float(np.mean(to_map <= threshold)),
                   completion_m=float(np.mean(to_map)),
                   accuracy_m=float(np.mean(to_truth)),
