@@ -108,11 +108,9 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
   // beyond the clearance in front of every obstacle face.
   const double obstacle_offset = config_.robot_radius + kClearanceMargin;
   std::vector<std::pair<Kernel::Point_3, int>> points;
-  std::vector<std::pair<int, int>> frontier_pairs;  // frontier faces sharing an edge
   for (const auto& entry : map.blocks()) {
     const SurfaceMesh& mesh = entry.second;
     for (auto v : mesh.vertices()) points.emplace_back(mesh.point(v), kNotFrontier);
-    std::unordered_map<uint32_t, int> frontier_of;  // face index -> frontier index
     for (auto f : mesh.faces()) {
       const FaceType type = faceTypeOf(mesh, f);
       if (type == FaceType::kBlockBoundary) continue;
@@ -140,18 +138,9 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
                             kNotFrontier);
       if (twice_area / 2.0 < config_.min_frontier_area) continue;  // never a goal: no node
       const Eigen::Vector3d inside = centroid - normal * (config_.frontier_offset / twice_area);
-      frontier_of[static_cast<uint32_t>(f)] = static_cast<int>(frontiers_.size());
       points.emplace_back(Kernel::Point_3(inside.x(), inside.y(), inside.z()),
                           static_cast<int>(frontiers_.size()));
       frontiers_.push_back(Frontier{centroid, normal / twice_area, twice_area / 2.0, type});
-    }
-    for (const auto& face : frontier_of) {
-      for (auto h :
-           CGAL::halfedges_around_face(mesh.halfedge(SurfaceMesh::Face_index(face.first)), mesh)) {
-        const auto other = frontier_of.find(static_cast<uint32_t>(mesh.face(mesh.opposite(h))));
-        if (other != frontier_of.end() && face.second < other->second)
-          frontier_pairs.emplace_back(face.second, other->second);
-      }
     }
   }
   // The grid points in free space: cell centres of a grid aligned to the origin, each moved by a
@@ -207,9 +196,9 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
     nodes_.push_back(PlannerNode{centroid / 4.0, false});
   }
   // Edges (both directions): cells through shared facets, frontier faces to the cells around
-  // their point, frontier faces sharing an edge; then sorted into CSR by a counting sort.
+  // their point; then sorted into CSR by a counting sort.
   std::vector<std::pair<int, int>> edges;
-  edges.reserve(4 * cells.size() + 2 * frontier_pairs.size());
+  edges.reserve(4 * cells.size() + 8 * frontiers_.size());
   for (const auto& c : cells) {
     for (int k = 0; k < 4; ++k) {
       const auto n = c->neighbor(k);
@@ -232,10 +221,6 @@ PathPlanner::PathPlanner(const WorldMap& map, const PlannerConfig& config) : con
     }
   }
   for (const Eigen::Vector3d& p : frontier_points) nodes_.push_back(PlannerNode{p, true});
-  for (const auto& pair : frontier_pairs) {
-    edges.emplace_back(cell_count_ + pair.first, cell_count_ + pair.second);
-    edges.emplace_back(cell_count_ + pair.second, cell_count_ + pair.first);
-  }
   offsets_.assign(nodes_.size() + 1, 0);
   for (const auto& e : edges) ++offsets_[e.first + 1];
   for (size_t i = 0; i < nodes_.size(); ++i) offsets_[i + 1] += offsets_[i];
@@ -300,16 +285,26 @@ bool PathPlanner::segmentUsable(const Eigen::Vector3d& a, const Clearance& clear
                FreeSpaceGeometry::Faces::kFrontiers);
 }
 
+bool PathPlanner::reachesFrontierNode(const Eigen::Vector3d& cell, const Clearance& clearance,
+                                      const Eigen::Vector3d& frontier) const {
+  ++edges_checked_;
+  return clear(clearance, false) && geometry_->segmentInside(cell, frontier);
+}
+
 bool PathPlanner::edgeUsable(int from, int slot) const {
   std::vector<EdgeState>& states = edge_state_[frontier_clearance_ > 0.0 ? 1 : 0];
   EdgeState& state = states[slot];
   if (state == EdgeState::kUnknown) {
     const int to = targets_[slot];
-    // Between cells: clear of the frontiers too (with frontier_clearance); into a frontier's node
-    // (which lies beside its face): of the obstacles only.
-    const bool cells = from < cell_count_ && to < cell_count_;
-    const bool usable = segmentUsable(nodes_[from].position, nodeClearance(from),
-                                      nodes_[to].position, nodeClearance(to), cells);
+    // Between cells: clear of the obstacles and (with frontier_clearance) the frontiers; between
+    // a cell and a frontier's node: see reachesFrontierNode.
+    const bool from_cell = from < cell_count_;
+    const int cell = from_cell ? from : to, other = from_cell ? to : from;
+    const bool usable = other < cell_count_
+                            ? segmentUsable(nodes_[from].position, nodeClearance(from),
+                                            nodes_[to].position, nodeClearance(to), true)
+                            : reachesFrontierNode(nodes_[cell].position, nodeClearance(cell),
+                                                  nodes_[other].position);
     state = usable ? EdgeState::kUsable : EdgeState::kBlocked;
     // The reverse slot gets the same answer.
     for (int s = offsets_[to]; s < offsets_[to + 1]; ++s) {
@@ -321,6 +316,7 @@ bool PathPlanner::edgeUsable(int from, int slot) const {
 
 std::vector<int> PathPlanner::usableNeighbours(int i) const {
   std::vector<int> result;
+  if (i >= cell_count_) return result;  // a frontier's node ends a path
   for (int s = offsets_[i]; s < offsets_[i + 1]; ++s) {
     if (edgeUsable(i, s)) result.push_back(targets_[s]);
   }
@@ -365,11 +361,12 @@ std::vector<Eigen::Vector3d> PathPlanner::shortcut(const std::vector<Eigen::Vect
   if (path.size() <= 2) return path;
   std::vector<Clearance> clearance(path.size());
   for (size_t i = 0; i < path.size(); ++i) clearance[i] = clearanceAt(path[i]);
-  // A segment into a frontier's node keeps clear of the obstacles only, as its graph edge did
-  // (and, clear of the frontiers, is that edge alone).
+  // Into a frontier's node: the graph's last edge as it was checked (reachesFrontierNode), or a
+  // shortcut that keeps clear of the obstacles (none when kept clear of the frontiers too).
   auto usable = [&](size_t i, size_t j) {
     if (ends_at_frontier && j + 1 == path.size()) {
-      return (frontier_clearance_ <= 0.0 || j == i + 1) &&
+      if (j == i + 1) return reachesFrontierNode(path[i], clearance[i], path[j]);
+      return frontier_clearance_ <= 0.0 &&
              segmentUsable(path[i], clearance[i], path[j], clearance[j], false);
     }
     return segmentUsable(path[i], clearance[i], path[j], clearance[j], true);
@@ -481,7 +478,8 @@ PlanResult PathPlanner::plan(const PlanRequest& request) const {
       for (int v : start_links) relax(source, v);
       continue;
     }
-    if (frontier_clearance_ > 0.0 && u >= cell_count_ && u < n) continue;  // a path's end only
+    // A frontier's node ends a path only: the edges into it need not keep the robot's clearance.
+    if (u >= cell_count_ && u < n) continue;
     for (int s = offsets_[u]; s < offsets_[u + 1]; ++s) {
       const int v = targets_[s];
       if (!closed[v] && edgeUsable(u, s)) relax(u, v);

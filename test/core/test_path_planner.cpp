@@ -291,6 +291,37 @@ TEST(PathPlanner, FrontierClearanceKeepsAwayFromTheUnknownBelow) {
   EXPECT_EQ(planner.plan(request).goal_type, "none");
 }
 
+// A frontier is a goal when a cell beside it is reachable: the robot looks at it from afar, so
+// the last edge, into its node, needs free space but not the robot's clearance.
+TEST(PathPlanner, AFrontierBesideAnObstacleIsReachedFromTheCellsNextToIt) {
+  // A room 4 x 3 x 1.6 m ending in a frontier (x = 4), searched with a 0.55 m radius: the robot
+  // keeps to heights 0.55-1.05 m, but the nodes of the frontier's faces lie lower and higher (the
+  // thirds of the wall's height), within the radius of the floor or the ceiling; the cells beside
+  // them it can reach.
+  auto types = allOf(kObstacle);
+  types[1] = FaceType::kFrontierFar;
+  const WorldMap map = mapOfBoxes({boxPolyhedron({0, 0, 0}, {4, 3, 1.6}, types)});
+  PlannerConfig config;
+  config.robot_radius = 0.55;
+  const PathPlanner planner(map, config);
+  PlanRequest request = startingAt(Vec(0.8, 1.5, 0.8));
+  std::vector<double> heights;
+  for (int k = 0; k < 20; ++k) {
+    const PlanResult result = planner.plan(request);
+    if (result.goal_type == "none") break;
+    ASSERT_EQ(result.goal_type, "frontier") << result.message;
+    EXPECT_NEAR(result.frontier_centroid.x(), 4.0, 1e-9);
+    heights.push_back(result.frontier_centroid.z());
+    request.blacklist.push_back(result.frontier_centroid);
+    // Up to the last edge, into the frontier's node, the path keeps the robot's clearance.
+    const std::vector<Vec> approach(result.path.begin(), result.path.end() - 1);
+    if (approach.size() >= 2) expectSafePath(approach, map, config.robot_radius);
+  }
+  ASSERT_GE(heights.size(), 2u);
+  EXPECT_LT(*std::min_element(heights.begin(), heights.end()), config.robot_radius);
+  EXPECT_GT(*std::max_element(heights.begin(), heights.end()), 1.6 - config.robot_radius);
+}
+
 TEST(PathPlanner, RejectsBadConfigAndBadRequests) {
   const WorldMap map = lCorridor();
   PlannerConfig config;

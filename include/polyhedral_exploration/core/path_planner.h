@@ -12,9 +12,12 @@
 //
 // Graph (thesis 4.3.2, 4.4.2): nodes are the cells' centroids and the frontier faces (at the point
 // just inside the face; faces smaller than min_frontier_area are never goals and get no node);
-// edges join cells through shared facets, a frontier face to the cells around its point, and
-// frontier faces sharing an edge; weights are Euclidean lengths. Edges are checked when the search
-// first relaxes them, and remembered.
+// edges join cells through shared facets and a frontier face to the cells around its point;
+// weights are Euclidean lengths. Edges are checked when the search
+// first relaxes them, and remembered. A frontier is reachable when a cell beside it is: the last
+// edge, into the frontier's node, needs free space but not the robot's clearance (the robot looks
+// at a frontier from afar, and the floor just below a frontier face is no reason to skip it), so
+// frontier nodes only end paths; paths run through cells.
 //
 // Frames and units: world frame (the map's), metres.
 #pragma once
@@ -70,8 +73,7 @@ struct PlanRequest {
   // frontiers facing down; see FreeSpaceGeometry::Faces), besides robot_radius from obstacles: the
   // unknown there may hold the top of an obstacle the sensor has not seen (for the paths a robot
   // follows).
-  // Frontier nodes then end a path only: the last edge, into the goal frontier's node, keeps clear
-  // of the obstacles alone. 0: the thesis's clearance from observed obstacles alone.
+  // 0: the thesis's clearance from observed obstacles alone.
   double frontier_clearance = 0.0;
 };
 
@@ -191,6 +193,12 @@ class PathPlanner {
   bool segmentUsable(const Eigen::Vector3d& a, const Clearance& clearance_a,
                      const Eigen::Vector3d& b, const Clearance& clearance_b,
                      bool of_frontiers) const;
+  // Whether the segment from a cell's node (its clearance given) to a frontier's node may end a
+  // path: the cell keeps robot_radius from the obstacles and the segment lies in free space, but
+  // the segment need not keep the robot's clearance. The robot looks at a frontier from afar and
+  // never flies to its node; a frontier beside the floor or in a gap is still worth a look.
+  bool reachesFrontierNode(const Eigen::Vector3d& cell, const Clearance& clearance,
+                           const Eigen::Vector3d& frontier) const;
   // `ends_at_frontier`: the path's last point is a frontier's node.
   std::vector<Eigen::Vector3d> shortcut(const std::vector<Eigen::Vector3d>& path,
                                         bool ends_at_frontier) const;
