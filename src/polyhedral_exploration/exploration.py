@@ -37,6 +37,10 @@ class ExplorationConfig(object):
         self.view_distance = 1.2      # metres: the robot looks at a frontier from this far (the
                                       # sensor sees nothing nearer than its minimum range)
         self.max_view_elevation_deg = 20.0  # the camera looks at most this far up or down
+        self.min_view_incidence_deg = 15.0  # a frontier face is looked at at least this far off
+                                            # its plane (edge-on, a view reveals nothing behind it)
+        self.max_viewpoints = 40      # viewpoints tried (a plan each; one out of free space
+                                      # fails at once) before approaching along the path
         for key, value in overrides.items():
             if not hasattr(self, key):
                 raise ValueError("unknown exploration setting '%s'" % key)
@@ -53,12 +57,15 @@ class ExplorationConfig(object):
                                 ("hysteresis", 0.0, 1.0), ("goal_radius", 0.0, 10.0),
                                 ("arrival_tolerance", 0.0, 1.0), ("yaw_tolerance_deg", 0.0, 90.0),
                                 ("view_distance", -1e-9, 10.0), ("replan_period_s", -1e-9, 1e4),
-                                ("max_view_elevation_deg", 0.0, 89.0)):
+                                ("max_view_elevation_deg", 0.0, 89.0),
+                                ("min_view_incidence_deg", -1e-9, 89.0)):
             value = getattr(self, name)
             if not (math.isfinite(value) and low < value <= high):
                 raise ValueError("%s is %g; allowed: (%g, %g]" % (name, value, low, high))
-        if not 1 <= self.max_tries <= 100 or not 1 <= self.stall_frames <= 10000:
-            raise ValueError("max_tries and stall_frames must be positive")
+        if not 1 <= self.max_tries <= 100 or not 1 <= self.stall_frames <= 10000 or \
+                not 0 <= self.max_viewpoints <= 100:
+            raise ValueError("max_tries and stall_frames must be positive, max_viewpoints not "
+                             "negative")
 
     def contains(self, point):
         p = np.asarray(point, dtype=float)
@@ -160,6 +167,7 @@ class Explorer(object):
         self.goal_normal = None
         self.tries = []            # [(centroid, failed approaches)]
         self.blacklist = []        # [(centroid, reason)]
+        self._failed_views = []    # [(centroid, viewpoint)] looked from without observing it
         self.command = None        # the last path sent (waypoints)
         self.goals_reached = 0     # frontiers observed (gone from the map) after being goals
         self.plans = 0
@@ -280,39 +288,69 @@ class Explorer(object):
     def _blacklist_points(self):
         return [c for c, _ in self.blacklist]
 
-    def viewpoint(self, centroid, normal, approach):
-        """Where to look at a frontier from, and the yaw: view_distance back from its centroid
-        against its normal, the normal's elevation held within max_view_elevation_deg (the
-        camera looks level); a vertical normal takes the horizontal `approach` direction."""
-        horizontal = np.array([normal[0], normal[1], 0.0])
+    def viewpoints(self, centroid, normal, approach):
+        """Where to look at a frontier from, best first: (point, yaw) pairs from which the level
+        camera sees the frontier's centroid within max_view_elevation_deg of its axis and through
+        the face (at least min_view_incidence_deg off its plane, from the known side), from
+        view_distance and then from 0.75 and 1.5 times it. The first looks against the normal
+        (a vertical normal: along the horizontal `approach`), its elevation held within the
+        limit; the others turn round the centroid by up to 135 degrees. Sideways views matter
+        for the sloping faces that a level camera's lower and upper sides leave: seen against
+        their normal, the point to look from lies in the unknown below or above them."""
+        c = self.config
+        normal = np.asarray(normal, dtype=float) / max(np.linalg.norm(normal), 1e-12)
+        horizontal = normal[:2].copy()
         if np.linalg.norm(horizontal) < 1e-3:
-            horizontal = np.array([approach[0], approach[1], 0.0])
+            horizontal = np.asarray(approach, dtype=float)[:2].copy()
         if np.linalg.norm(horizontal) < 1e-6:
-            horizontal = np.array([1.0, 0.0, 0.0])
-        horizontal /= np.linalg.norm(horizontal)
-        limit = math.radians(self.config.max_view_elevation_deg)
-        elevation = math.atan2(normal[2], float(np.linalg.norm(normal[:2])))
-        elevation = max(-limit, min(limit, elevation))
-        direction = horizontal * math.cos(elevation) + np.array([0.0, 0.0, math.sin(elevation)])
-        point = np.asarray(centroid, dtype=float) - self.config.view_distance * direction
-        return point, math.atan2(direction[1], direction[0])
+            horizontal = np.array([1.0, 0.0])
+        heading = math.atan2(horizontal[1], horizontal[0])
+        limit = math.radians(c.max_view_elevation_deg)
+        facing = max(-limit, min(limit, math.atan2(normal[2], float(np.linalg.norm(normal[:2])))))
+        min_incidence = math.sin(math.radians(c.min_view_incidence_deg))
+        candidates = []
+        for scale in (1.0, 0.75, 1.5):
+            for turn_deg in (0, 45, -45, 90, -90, 135, -135):
+                for elevation in (facing, 0.5 * facing, 0.0):
+                    azimuth = heading + math.radians(turn_deg)
+                    direction = np.array([math.cos(azimuth) * math.cos(elevation),
+                                          math.sin(azimuth) * math.cos(elevation),
+                                          math.sin(elevation)])  # from the viewpoint
+                    if float(np.dot(direction, normal)) < min_incidence:
+                        continue
+                    point = np.asarray(centroid, dtype=float) - \
+                        scale * c.view_distance * direction
+                    if all(np.linalg.norm(point - p) >= 0.1 for p, _ in candidates):
+                        candidates.append((point, math.atan2(direction[1], direction[0])))
+        return candidates
 
-    def _approach(self, obs, frontier, normal, path):
-        """A plan to look at `frontier`: to its viewpoint if the planner finds one, else along
-        `path` (to the frontier itself) with its last view_distance cut off; None without
-        either."""
+    def _approach(self, obs, frontier, normal, path, keep=None):
+        """A plan to look at `frontier`: to the first of its viewpoints (`keep`, the view
+        approached so far, first; at most max_viewpoints tried, inside the bounds) that the
+        planner reaches, else along `path` (to the frontier itself) with its last view_distance
+        (and at least its last edge) cut off; None without either."""
         if normal is not None:
-            view, yaw = self.viewpoint(frontier, normal, frontier - obs.position)
-            to_view = self.planner.path_to(obs.position, view)
-            self.plans += 1
-            if to_view.found:
-                waypoints = self._waypoints(to_view, obs, cut=0.0)
-                x, y, z, _ = waypoints[-1]
-                waypoints[-1] = (x, y, z, yaw)
-                return waypoints, (view, yaw), to_view.length_m
+            tried = 0
+            views = self.viewpoints(frontier, normal, frontier - obs.position)
+            for view, yaw in ([keep] if keep is not None else []) + views:
+                if tried >= self.config.max_viewpoints:
+                    break
+                if not self.config.contains(view) or self._view_failed(frontier, view):
+                    continue
+                tried += 1
+                to_view = self.planner.path_to(obs.position, view)
+                self.plans += 1
+                if to_view.found:
+                    waypoints = self._waypoints(to_view, obs, cut=0.0)
+                    x, y, z, _ = waypoints[-1]
+                    waypoints[-1] = (x, y, z, yaw)
+                    return waypoints, (view, yaw), to_view.length_m
         if path is None:
             return None, None, 0.0
-        waypoints = self._waypoints(path, obs, cut=self.config.view_distance)
+        # Past the start, the path's last segment (the planner's last edge, into the frontier's
+        # node) need not keep the robot's clearance: it is cut off whole.
+        last = float(np.linalg.norm(path.path[-1] - path.path[-2])) if len(path.path) > 2 else 0.0
+        waypoints = self._waypoints(path, obs, cut=max(self.config.view_distance, last))
         return waypoints, None, path.length_m
 
     def _replan(self, obs):
@@ -322,7 +360,8 @@ class Explorer(object):
         nearest = self.planner.nearest_frontier(obs.position, c.bounds, self._blacklist_points())
         self.last_plan = nearest
         if self.goal is not None:
-            current, view, length = self._approach(obs, self.goal, self.goal_normal, None)
+            current, view, length = self._approach(obs, self.goal, self.goal_normal, None,
+                                                   keep=self.view)
             if current is not None:
                 same = nearest.found and np.linalg.norm(nearest.frontier - self.goal) <= \
                     c.goal_radius
@@ -368,8 +407,14 @@ class Explorer(object):
             self.blacklist.append((c, why))
             del self.tries[i]
 
+    def _view_failed(self, frontier, view):
+        return any(np.linalg.norm(frontier - f) <= self.config.goal_radius and
+                   np.linalg.norm(view - v) < 0.3 for f, v in self._failed_views)
+
     def _failed(self, obs, why):
         if self.goal is not None:
             self._failed_without_replan(self.goal, why)
+            if self.view is not None:  # the next try looks from elsewhere
+                self._failed_views.append((self.goal, self.view[0]))
         self.goal = None
         return self._replan(obs)

@@ -162,6 +162,8 @@ class ExploreNode(object):
         self.path_length_m = 0.0
         self.paths_sent = 0
         self.last_measure = None
+        self._blacklisted = 0      # blacklist entries logged
+        self._logged_goal = None
         self.seconds = {"tf": 0.0, "map": 0.0, "measure": 0.0, "decide": 0.0, "wait": 0.0}
         self.path_pub = rospy.Publisher("robot/path", Path, queue_size=10)
         self.ready_pub = rospy.Publisher("explore/ready", LoopReady, queue_size=10)
@@ -252,6 +254,7 @@ class ExploreNode(object):
         decision = self.explorer.step(Observation(sim_time, position, yaw_of(base.rotation),
                                                   stats.keyframe, volume, area))
         self.seconds["decide"] += time.time() - clock
+        self._log_events()
         if decision.path is not None:
             self._send_path(decision.path, stamp)
         self._publish_markers(stamp, optical)
@@ -260,6 +263,20 @@ class ExploreNode(object):
         ready.paths_sent = self.paths_sent
         self.ready_pub.publish(ready)
         return decision
+
+    def _log_events(self):
+        """One line per new goal and per blacklisted frontier (rare events, for the log)."""
+        explorer = self.explorer
+        for centroid, why in explorer.blacklist[self._blacklisted:]:
+            rospy.loginfo("explore: frontier at (%.2f %.2f %.2f) blacklisted: %s"
+                          % (centroid[0], centroid[1], centroid[2], why))
+        self._blacklisted = len(explorer.blacklist)
+        goal = None if explorer.goal is None else tuple(np.round(explorer.goal, 2))
+        if goal is not None and goal != self._logged_goal:
+            how = "approached along its path" if explorer.view is None else \
+                "looked at from (%.2f %.2f %.2f)" % tuple(explorer.view[0])
+            rospy.loginfo("explore: goal frontier at (%.2f %.2f %.2f), %s" % (goal + (how,)))
+        self._logged_goal = goal
 
     def _send_path(self, waypoints, stamp):
         msg = Path()

@@ -41,6 +41,12 @@ def make(world, **overrides):
     return Explorer(ExplorationConfig(BOUNDS, **overrides), world, world.frontier_near)
 
 
+def turn_and_plan(explorer, start):
+    """The first two frames: the turn in place sent, then done; the decision after it."""
+    explorer.step(Observation(0.0, start, 0.0, False))
+    return explorer.step(Observation(0.2, start, 2 * math.pi, False))
+
+
 def follow(explorer, start, steps=200, t0=0.0, changed=lambda t: False):
     """Runs the loop with a robot that is at the end of each sent path one frame later.
     Returns the decisions and the robot's last state."""
@@ -179,7 +185,7 @@ def test_cut_path_keeps_the_start_and_cuts_the_end():
     assert np.allclose(cut_path(points, 10.0), [points[0]])
 
 
-def test_the_viewpoint_looks_at_the_frontier_level_from_view_distance_behind_it():
+def test_every_viewpoint_sees_the_frontier_through_its_face_within_the_cameras_view():
     explorer = make(FakeWorld([]))
     c = explorer.config
     cases = [((7.0, 5.0, 1.5), (1.0, 0.0, 0.0)),     # a wall ahead: from straight behind
@@ -187,10 +193,67 @@ def test_the_viewpoint_looks_at_the_frontier_level_from_view_distance_behind_it(
              ((6.0, 6.0, 2.4), (0.0, 0.0, 1.0))]     # straight up: from the approach's side
     for centroid, normal in cases:
         normal = np.array(normal) / np.linalg.norm(normal)
-        point, yaw = explorer.viewpoint(np.array(centroid), normal, np.array([1.0, 0.0, 0.0]))
-        offset = np.array(centroid) - point
-        assert np.linalg.norm(offset) == pytest.approx(c.view_distance)
-        elevation = math.degrees(math.atan2(offset[2], math.hypot(offset[0], offset[1])))
-        assert abs(elevation) <= c.max_view_elevation_deg + 1e-9
-        assert yaw == pytest.approx(math.atan2(offset[1], offset[0]))
-        assert np.dot(offset[:2], normal[:2]) >= 0.0, "from the known side"
+        views = explorer.viewpoints(np.array(centroid), normal, np.array([1.0, 0.0, 0.0]))
+        assert views
+        for point, yaw in views:
+            offset = np.array(centroid) - point
+            distance = np.linalg.norm(offset)
+            assert min(abs(distance - k * c.view_distance) for k in (1.0, 0.75, 1.5)) < 1e-9
+            elevation = math.degrees(math.atan2(offset[2], math.hypot(offset[0], offset[1])))
+            assert abs(elevation) <= c.max_view_elevation_deg + 1e-9
+            assert yaw == pytest.approx(math.atan2(offset[1], offset[0]))
+            incidence = math.degrees(math.asin(np.dot(offset, normal) / distance))
+            assert incidence >= c.min_view_incidence_deg - 1e-9, "through the face"
+    first, yaw = explorer.viewpoints(np.array(cases[0][0]), np.array(cases[0][1]),
+                                     np.array([0.0, 1.0, 0.0]))[0]
+    assert np.allclose(first, (7.0 - c.view_distance, 5.0, 1.5)) and yaw == pytest.approx(0.0)
+
+
+def test_a_face_on_a_level_cameras_lower_side_is_looked_at_from_the_space_it_saw():
+    # A camera at (0, 0, 1) looking along +x saw the space above its lower side, the plane
+    # falling at its half vertical field of view (24.6 degrees); the face's centroid lies on it.
+    explorer = make(FakeWorld([]))
+    slope = math.tan(math.radians(24.6))
+    centroid = np.array([1.6, 0.0, 1.0 - 1.6 * slope])
+    normal = np.array([slope, 0.0, -1.0]) / math.hypot(slope, 1.0)  # into the unknown below
+
+    def seen(p):
+        return p[0] > 0.5 and p[2] > 1.0 - p[0] * slope + 0.05 and \
+            abs(p[1]) < p[0] * math.tan(math.radians(31.3))
+
+    views = explorer.viewpoints(centroid, normal, np.array([1.0, 0.0, 0.0]))
+    head_on = views[0][0]
+    assert not seen(head_on), "against the normal, the viewpoint lies in the unknown"
+    assert any(seen(p) for p, _ in views[:explorer.config.max_viewpoints])
+
+
+def test_a_look_that_failed_is_not_repeated_from_the_same_viewpoint():
+    world = FakeWorldWithNormals([(6.0, 1.0, 1.0)])
+    explorer = make(world, max_tries=3)
+    d = turn_and_plan(explorer, np.array([1.0, 1.0, 1.0]))
+    first = np.array(d.path[-1][:3])
+    d = explorer.step(Observation(0.4, first, d.path[-1][3], False))   # arrived: looks
+    d = explorer.step(Observation(0.6, first, d.path[-1][3], False))   # still a frontier
+    assert np.allclose(explorer.goal, (6.0, 1.0, 1.0)) and d.path
+    assert np.linalg.norm(np.array(d.path[-1][:3]) - first) >= 0.3
+
+
+class FakeWorldWithALongLastEdge(FakeWorld):
+    """Paths to a frontier through a cell 2 m short of it (the planner's last edge, which need
+    not keep the robot's clearance)."""
+
+    def nearest_frontier(self, start, bounds, blacklist):
+        plan = FakeWorld.nearest_frontier(self, start, bounds, blacklist)
+        if plan.found:
+            frontier = plan.path[-1]
+            cell = frontier - 2.0 * (frontier - start) / np.linalg.norm(frontier - start)
+            plan.path = [plan.path[0], cell, frontier]
+        return plan
+
+
+def test_the_approach_along_a_path_stops_before_its_last_edge():
+    world = FakeWorldWithALongLastEdge([(8.0, 1.0, 1.0)])
+    explorer = make(world, view_distance=1.2)
+    d = turn_and_plan(explorer, np.array([1.0, 1.0, 1.0]))
+    assert d.path and explorer.view is None
+    assert np.allclose(d.path[-1][:3], (6.0, 1.0, 1.0)), "2 m (the last edge), not 1.2 m, short"

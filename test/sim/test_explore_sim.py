@@ -61,7 +61,7 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     triangles = read_map_obstacles(str(out / "map.ply"))
     assert evaluate(triangles, observable[walls], samples)["completion_ratio"] > 0.85, \
         "most of the room's walls observed"
-    assert evaluate(triangles, observable, samples)["completion_ratio"] > 0.6
+    assert evaluate(triangles, observable, samples)["completion_ratio"] > 0.8
 
     # The run replays offline: its first frames rendered again along trajectory.txt, mapped by
     # build_map.
