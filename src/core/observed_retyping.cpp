@@ -15,12 +15,15 @@ struct ObservedSurface::Tree {
   Type tree;
 };
 
-ObservedSurface::ObservedSurface(const SurfaceMesh& scan) : tree_(std::make_unique<Tree>()) {
-  for (const auto f : scan.faces()) {
-    if (faceTypeOf(scan, f) != FaceType::kObstacle) continue;
-    const auto h = scan.halfedge(f);
-    const Kernel::Triangle_3 triangle(scan.point(scan.source(h)), scan.point(scan.target(h)),
-                                      scan.point(scan.target(scan.next(h))));
+ObservedSurface::ObservedSurface(const Polyhedron& scan) : tree_(std::make_unique<Tree>()) {
+  auto point = [&](int i) {
+    const Eigen::Vector3d& v = scan.vertices[i];
+    return Kernel::Point_3(v.x(), v.y(), v.z());
+  };
+  for (int f = 0; f < scan.faceCount(); ++f) {
+    if (scan.face_types[f] != FaceType::kObstacle) continue;
+    const auto& face = scan.faces[f];
+    const Kernel::Triangle_3 triangle(point(face[0]), point(face[1]), point(face[2]));
     if (!triangle.is_degenerate()) triangles_.push_back(triangle);
   }
   if (triangles_.empty()) return;
@@ -31,28 +34,31 @@ ObservedSurface::ObservedSurface(const SurfaceMesh& scan) : tree_(std::make_uniq
 
 ObservedSurface::~ObservedSurface() = default;
 
-int ObservedSurface::retypeFrontiers(SurfaceMesh* block, double tolerance) const {
-  if (empty() || !(tolerance > 0.0)) return 0;
+std::vector<SurfaceMesh::Face_index> ObservedSurface::observedFrontiers(const SurfaceMesh& block,
+                                                                        double tolerance) const {
+  std::vector<SurfaceMesh::Face_index> observed;
+  if (triangles_.empty() || !(tolerance > 0.0)) return observed;
   const double squared = tolerance * tolerance;
   auto near = [&](const Kernel::Point_3& p) { return tree_->tree.squared_distance(p) <= squared; };
-  FaceTypeMap types = faceTypeMap(*block);
-  int retyped = 0;
-  for (const auto f : block->faces()) {
-    if (!isFrontier(static_cast<FaceType>(types[f]))) continue;
+  for (const auto f : block.faces()) {
+    if (!isFrontier(faceTypeOf(block, f))) continue;
     std::array<Kernel::Point_3, 3> corner;
     int i = 0;
-    for (const auto v : CGAL::vertices_around_face(block->halfedge(f), *block)) {
-      corner[i++] = block->point(v);
+    for (const auto v : CGAL::vertices_around_face(block.halfedge(f), block)) {
+      corner[i++] = block.point(v);
     }
-    bool observed = near(CGAL::centroid(corner[0], corner[1], corner[2]));
-    for (int k = 0; k < 3 && observed; ++k) {
-      observed = near(corner[k]) && near(CGAL::midpoint(corner[k], corner[(k + 1) % 3]));
+    bool seen = near(CGAL::centroid(corner[0], corner[1], corner[2]));
+    for (int k = 0; k < 3 && seen; ++k) {
+      seen = near(corner[k]) && near(CGAL::midpoint(corner[k], corner[(k + 1) % 3]));
     }
-    if (!observed) continue;
-    types[f] = static_cast<uint8_t>(FaceType::kObstacle);
-    ++retyped;
+    if (seen) observed.push_back(f);
   }
-  return retyped;
+  return observed;
+}
+
+void markObserved(const std::vector<SurfaceMesh::Face_index>& faces, SurfaceMesh* block) {
+  FaceTypeMap types = faceTypeMap(*block);
+  for (const auto f : faces) types[f] = static_cast<uint8_t>(FaceType::kObstacle);
 }
 
 }  // namespace polyhedral_exploration

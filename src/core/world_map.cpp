@@ -333,13 +333,6 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
     report.validate_ms += clock.lapMs();
 
     std::vector<int8_t> vertex_news;  // see the news test below
-    // The scan's observed surface as measured (neither eroded nor settled), for retyping.
-    const ObservedSurface observed_surface(toSurfaceMesh(scan_world));
-    auto retype = [&](SurfaceMesh* block) {
-      const int count = observed_surface.retypeFrontiers(block, config_.change_tolerance);
-      report.faces_retyped += count;
-      return count;
-    };
     const CGAL::Bbox_3 box = PMP::bbox(scan);
     const double spanned =
         static_cast<double>(grid.index(box.xmax()) - grid.index(box.xmin()) + 1) *
@@ -352,6 +345,13 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
                     spanned, grid.size_m, kMaxBlocksPerScan);
       throw Rejected(text);
     }
+    // The scan's observed surface as measured (neither eroded nor settled), for retyping.
+    const ObservedSurface observed_surface(scan_world);
+    auto observedFrontiers = [&](const SurfaceMesh& block) {
+      auto faces = observed_surface.observedFrontiers(block, config_.change_tolerance);
+      report.faces_retyped += static_cast<int>(faces.size());
+      return faces;
+    };
     for (int32_t x = grid.index(box.xmin()); x <= grid.index(box.xmax()); ++x) {
       for (int32_t y = grid.index(box.ymin()); y <= grid.index(box.ymax()); ++y) {
         for (int32_t z = grid.index(box.zmin()); z <= grid.index(box.zmax()); ++z) {
@@ -405,8 +405,12 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
             if (!extends && config_.change_tolerance > 0.0) {
               // No news for the union; the scan may still see surface where the block has a
               // frontier (inside its free space, where the news test does not look).
-              SurfaceMesh retyped = existing->second;
-              if (retype(&retyped) > 0) changed.emplace_back(key, std::move(retyped));
+              const auto observed = observedFrontiers(existing->second);
+              if (!observed.empty()) {
+                SurfaceMesh retyped = existing->second;
+                markObserved(observed, &retyped);
+                changed.emplace_back(key, std::move(retyped));
+              }
               clock.lapMs();  // counted in other_ms
               continue;
             }
@@ -462,7 +466,7 @@ IntegrationReport WorldMap::integrate(const Polyhedron& scan_world,
           if (merged.is_empty()) continue;
           merged = weldedBlock(std::move(merged), key, grid, &report);
           report.validate_ms += clock.lapMs();
-          retype(&merged);
+          markObserved(observedFrontiers(merged), &merged);
           clock.lapMs();  // counted in other_ms
           changed.emplace_back(key, std::move(merged));
         }

@@ -332,7 +332,9 @@ class Explorer(object):
         if normal is not None:
             tried = 0
             views = self.viewpoints(frontier, normal, frontier - obs.position)
-            for view, yaw in ([keep] if keep is not None else []) + views:
+            if keep is not None:  # first, and once
+                views = [keep] + [v for v in views if np.linalg.norm(v[0] - keep[0]) >= 0.1]
+            for view, yaw in views:
                 if tried >= self.config.max_viewpoints:
                     break
                 if not self.config.contains(view) or self._view_failed(frontier, view):

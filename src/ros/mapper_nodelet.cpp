@@ -87,20 +87,27 @@ class MapperNodelet : public nodelet::Nodelet {
     if (!pipeline_->map().empty()) publishMap(std_msgs::Header());
   }
 
-  // dynamic_reconfigure: the parameters worth changing live (cfg/Mapper.cfg). An invalid set is
-  // refused as a whole with a warning, and the running values are kept.
+  // The parameters worth changing live (cfg/Mapper.cfg): `visit(field, value)` for each
+  // dynamic_reconfigure field and the running value it stands for.
+  template <class Config, class Parameters, class Visit>
+  static void forEachLiveParameter(Config& config, Parameters& params, Visit visit) {
+    visit(config.target_faces, params.scan.reduction.target_faces);
+    visit(config.keyframe_distance, params.map.keyframe_distance);
+    visit(config.keyframe_angle, params.map.keyframe_angle);
+    visit(config.keyframe_news_fraction, params.map.keyframe_news_fraction);
+    visit(config.change_tolerance, params.map.change_tolerance);
+    visit(config.use_tetra_planner, params.use_tetra_planner);
+    visit(config.robot_radius, params.planner.robot_radius);
+    visit(config.min_frontier_area, params.planner.min_frontier_area);
+    visit(config.min_goal_distance, params.planner.min_goal_distance);
+  }
+
+  // dynamic_reconfigure: an invalid set is refused as a whole with a warning, and the running
+  // values are kept.
   void reconfigure(MapperConfig& config) {
     std::lock_guard<std::mutex> lock(mutex_);
     MapperParameters next = params_;
-    next.scan.reduction.target_faces = config.target_faces;
-    next.map.keyframe_distance = config.keyframe_distance;
-    next.map.keyframe_angle = config.keyframe_angle;
-    next.map.keyframe_news_fraction = config.keyframe_news_fraction;
-    next.map.change_tolerance = config.change_tolerance;
-    next.use_tetra_planner = config.use_tetra_planner;
-    next.planner.robot_radius = config.robot_radius;
-    next.planner.min_frontier_area = config.min_frontier_area;
-    next.planner.min_goal_distance = config.min_goal_distance;
+    forEachLiveParameter(config, next, [](const auto& field, auto& value) { value = field; });
     try {
       next.planner.validate();
       pipeline_->setScanConfig(next.scan);
@@ -109,15 +116,7 @@ class MapperNodelet : public nodelet::Nodelet {
       pipeline_->setScanConfig(params_.scan);
       ROS_WARN("mapper: reconfiguration refused, running values kept: %s", error.what());
       // dynamic_reconfigure publishes `config` after this: the running values, for rqt to show.
-      config.target_faces = params_.scan.reduction.target_faces;
-      config.keyframe_distance = params_.map.keyframe_distance;
-      config.keyframe_angle = params_.map.keyframe_angle;
-      config.keyframe_news_fraction = params_.map.keyframe_news_fraction;
-      config.change_tolerance = params_.map.change_tolerance;
-      config.use_tetra_planner = params_.use_tetra_planner;
-      config.robot_radius = params_.planner.robot_radius;
-      config.min_frontier_area = params_.planner.min_frontier_area;
-      config.min_goal_distance = params_.planner.min_goal_distance;
+      forEachLiveParameter(config, params_, [](auto& field, const auto& value) { field = value; });
       return;
     }
     params_ = next;

@@ -10,6 +10,7 @@
 #include <memory>
 #include <vector>
 
+#include "polyhedral_exploration/core/polyhedron.h"
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
 
 namespace polyhedral_exploration {
@@ -17,21 +18,23 @@ namespace polyhedral_exploration {
 class ObservedSurface {
  public:
   // The obstacle faces of `scan` (world frame).
-  explicit ObservedSurface(const SurfaceMesh& scan);
+  explicit ObservedSurface(const Polyhedron& scan);
   ~ObservedSurface();
   ObservedSurface(const ObservedSurface&) = delete;
   ObservedSurface& operator=(const ObservedSurface&) = delete;
 
-  bool empty() const { return triangles_.empty(); }
-
-  // Gives the obstacle type to every frontier face of `block` whose corners, edge midpoints and
-  // centroid all lie within `tolerance` (metres) of the observed surface. Returns how many.
-  int retypeFrontiers(SurfaceMesh* block, double tolerance) const;
+  // The frontier faces of `block` whose corners, edge midpoints and centroid all lie within
+  // `tolerance` (metres) of the observed surface.
+  std::vector<SurfaceMesh::Face_index> observedFrontiers(const SurfaceMesh& block,
+                                                         double tolerance) const;
 
  private:
   struct Tree;
   std::vector<Kernel::Triangle_3> triangles_;
   std::unique_ptr<Tree> tree_;
 };
+
+// Gives `faces` of `block` the obstacle type.
+void markObserved(const std::vector<SurfaceMesh::Face_index>& faces, SurfaceMesh* block);
 
 }  // namespace polyhedral_exploration

@@ -13,11 +13,11 @@
 // Graph (thesis 4.3.2, 4.4.2): nodes are the cells' centroids and the frontier faces (at the point
 // just inside the face; faces smaller than min_frontier_area are never goals and get no node);
 // edges join cells through shared facets and a frontier face to the cells around its point;
-// weights are Euclidean lengths. Edges are checked when the search
-// first relaxes them, and remembered. A frontier is reachable when a cell beside it is: the last
-// edge, into the frontier's node, needs free space but not the robot's clearance (the robot looks
-// at a frontier from afar, and the floor just below a frontier face is no reason to skip it), so
-// frontier nodes only end paths; paths run through cells.
+// weights are Euclidean lengths. Edges are checked when the search first relaxes them, and
+// remembered. A frontier is reachable when a cell beside it is: the last edge, into the frontier's
+// node, needs free space but not the robot's clearance (the robot looks at a frontier from afar,
+// and the floor just below a frontier face is no reason to skip it), so frontier nodes only end
+// paths; paths run through cells.
 //
 // Frames and units: world frame (the map's), metres.
 #pragma once
@@ -72,8 +72,7 @@ struct PlanRequest {
   // Metres to keep from the frontier faces with the unknown below them too (far and occlusion
   // frontiers facing down; see FreeSpaceGeometry::Faces), besides robot_radius from obstacles: the
   // unknown there may hold the top of an obstacle the sensor has not seen (for the paths a robot
-  // follows).
-  // 0: the thesis's clearance from observed obstacles alone.
+  // follows). 0: the thesis's clearance from observed obstacles alone.
   double frontier_clearance = 0.0;
 };
 
