@@ -41,6 +41,9 @@ class ExplorationConfig(object):
                                             # its plane (edge-on, a view reveals nothing behind it)
         self.max_viewpoints = 40      # viewpoints tried (a plan each; one out of free space
                                       # fails at once) before approaching along the path
+        self.top_margin = 0.0         # metres under the bounds' top where no frontier is a goal
+                                      # (a level camera leaves that layer unknown right above
+                                      # itself; docs/exploration.md); 0: none
         for key, value in overrides.items():
             if not hasattr(self, key):
                 raise ValueError("unknown exploration setting '%s'" % key)
@@ -58,14 +61,22 @@ class ExplorationConfig(object):
                                 ("arrival_tolerance", 0.0, 1.0), ("yaw_tolerance_deg", 0.0, 90.0),
                                 ("view_distance", -1e-9, 10.0), ("replan_period_s", -1e-9, 1e4),
                                 ("max_view_elevation_deg", 0.0, 89.0),
-                                ("min_view_incidence_deg", -1e-9, 89.0)):
+                                ("min_view_incidence_deg", -1e-9, 89.0),
+                                ("top_margin", -1e-9, 10.0)):
             value = getattr(self, name)
             if not (math.isfinite(value) and low < value <= high):
                 raise ValueError("%s is %g; allowed: (%g, %g]" % (name, value, low, high))
+        if self.top_margin >= hi[2] - lo[2]:
+            raise ValueError("top_margin is %g m; it must be less than the bounds' height %g m"
+                             % (self.top_margin, hi[2] - lo[2]))
         if not 1 <= self.max_tries <= 100 or not 1 <= self.stall_frames <= 10000 or \
                 not 0 <= self.max_viewpoints <= 100:
             raise ValueError("max_tries and stall_frames must be positive, max_viewpoints not "
                              "negative")
+
+    def goal_bounds(self):
+        """The bounds in which frontiers are goals: `bounds` without the top_margin layer."""
+        return self.bounds[:5] + (max(self.bounds[5] - self.top_margin, self.bounds[2]),)
 
     def contains(self, point):
         p = np.asarray(point, dtype=float)
@@ -359,7 +370,8 @@ class Explorer(object):
         c = self.config
         self.plans += 1
         self._planned_at = obs.time_s
-        nearest = self.planner.nearest_frontier(obs.position, c.bounds, self._blacklist_points())
+        nearest = self.planner.nearest_frontier(obs.position, c.goal_bounds(),
+                                                self._blacklist_points())
         self.last_plan = nearest
         if self.goal is not None:
             current, view, length = self._approach(obs, self.goal, self.goal_normal, None,

@@ -275,7 +275,10 @@ class ExploreNode(object):
         if goal is not None and goal != self._logged_goal:
             how = "approached along its path" if explorer.view is None else \
                 "looked at from (%.2f %.2f %.2f)" % tuple(explorer.view[0])
-            rospy.loginfo("explore: goal frontier at (%.2f %.2f %.2f), %s" % (goal + (how,)))
+            facing = "" if explorer.goal_normal is None else \
+                " facing (%.2f %.2f %.2f)" % tuple(explorer.goal_normal)
+            rospy.loginfo("explore: goal frontier at (%.2f %.2f %.2f)%s, %s"
+                          % (goal + (facing, how)))
         self._logged_goal = goal
 
     def _send_path(self, waypoints, stamp):

@@ -267,6 +267,24 @@ TEST(PathPlanner, GoalFiltersAndBlacklist) {
   EXPECT_EQ(planner.plan(request).goal_type, "none");
 }
 
+// A frontier is a goal only when the unknown just beyond it (kBeyondFrontierM along its normal)
+// lies inside the bounds: a frontier on the bounds' face is not.
+TEST(PathPlanner, AFrontierWithTooLittleUnknownInsideTheBoundsIsNoGoal) {
+  // A room 4 x 1.2 x 1.6 m whose ceiling (z = 1.6) is a view's side face, facing up.
+  auto types = allOf(kObstacle);
+  types[5] = FaceType::kFrontierSide;
+  const WorldMap map = mapOfBoxes({boxPolyhedron({0, 0, 0}, {4, 1.2, 1.6}, types)});
+  const PathPlanner planner(map);
+  PlanRequest request = startingAt(Vec(0.5, 0.6, 0.8));
+  const double margin = PlanRequest::kBeyondFrontierM;
+  request.bounds = Eigen::AlignedBox3d(Vec(-1, -1, -1), Vec(5, 3, 1.6 + 0.9 * margin));
+  EXPECT_EQ(planner.plan(request).goal_type, "none");
+  request.bounds = Eigen::AlignedBox3d(Vec(-1, -1, -1), Vec(5, 3, 1.6 + 1.1 * margin));
+  const PlanResult result = planner.plan(request);
+  ASSERT_EQ(result.goal_type, "frontier") << result.message;
+  EXPECT_NEAR(result.frontier_centroid.z(), 1.6, 1e-9);
+}
+
 // frontier_clearance keeps paths away from the frontiers with the unknown below them (the top of
 // what lies below the camera's view is never seen), not from those facing up or sideways or from
 // the views' side faces: a level camera's own path runs along those.

@@ -169,13 +169,39 @@ def test_no_frontier_at_all_completes_after_the_turn():
 
 @pytest.mark.parametrize("overrides", [dict(bounds=(0, 0, 0, 1, 1)), dict(hysteresis=2.0),
                                        dict(time_limit_s=float("nan")), dict(max_tries=0),
-                                       dict(no_such_setting=1.0)])
+                                       dict(top_margin=3.0), dict(no_such_setting=1.0)])
 def test_bad_settings_are_refused_with_their_name(overrides):
     bounds = overrides.pop("bounds", BOUNDS)
     with pytest.raises(ValueError) as error:
         ExplorationConfig(bounds, **overrides)
     name = next(iter(overrides), "bounds")
     assert name.split("_")[0] in str(error.value)
+
+
+class FakeWorldInBounds(FakeWorld):
+    """Frontiers are goals only inside the bounds the loop asks with (as the mapper's)."""
+
+    def nearest_frontier(self, start, bounds, blacklist):
+        self.asked_bounds = tuple(bounds)
+        inside = [f for f in self.frontiers
+                  if np.all(f >= bounds[:3]) and np.all(f <= bounds[3:])]
+        return FakeWorld(inside).nearest_frontier(start, bounds, blacklist)
+
+
+def test_frontiers_in_the_layer_under_the_bounds_top_are_no_goals_with_a_top_margin():
+    world = FakeWorldInBounds([(5.0, 5.0, 2.8), (8.0, 8.0, 1.0)])
+    decision = turn_and_plan(make(world, top_margin=0.3), (1.0, 1.0, 1.0))
+    assert world.asked_bounds == BOUNDS[:5] + (BOUNDS[5] - 0.3,)
+    assert decision.path and tuple(decision.path[-1][:2]) != (5.0, 5.0)
+    world = FakeWorldInBounds([(5.0, 5.0, 2.8)])
+    decisions, _, _ = follow(make(world, top_margin=0.3), (1.0, 1.0, 1.0))
+    assert decisions[-1].status == COMPLETE
+    # By default (no margin) the frontier at 2.8 m is a goal.
+    world = FakeWorldInBounds([(5.0, 5.0, 2.8)])
+    decisions, _, _ = follow(make(world), (1.0, 1.0, 1.0), steps=3)
+    assert world.asked_bounds == BOUNDS
+    assert any(d.path and np.linalg.norm(np.array(d.path[-1][:3]) - (5.0, 5.0, 2.8)) < 1.5
+               for d in decisions)
 
 
 def test_cut_path_keeps_the_start_and_cuts_the_end():

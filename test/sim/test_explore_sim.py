@@ -38,13 +38,12 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     assert (out / "exploration.json").exists(), text[-3000:]
     result = json.loads((out / "exploration.json").read_text())
     assert result["status"] == "complete", result["reason"]
-    # Every refused step is counted and reported (the simulator's warnings, the run's figure).
-    # The goal is none; the loop does not reach it on every run yet (docs/exploration.md), so the
-    # test holds the reporting, and a bound on grinding against the scene.
+    # Every refused step is counted and reported (the simulator's warnings, the run's figure),
+    # and the robot's paths keep it off the scene.
     refused = [int(n) for n in re.findall(r"step into the scene was refused at .*?; (\d+) so far",
                                           text)]
     assert result["collisions"] == (refused[-1] if refused else 0)
-    assert result["collisions"] <= 10, "the robot does not grind against the scene"
+    assert result["collisions"] == 0, "no step into the scene"
     assert result["frames"] > 0 and result["keyframes"] > 0
     for name in ("map.ply", "trajectory.txt", "progress.jsonl", "progress.png"):
         assert (out / name).stat().st_size > 0, name
