@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
+#include <filesystem>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -156,6 +157,14 @@ int run(const Arguments& args) {
   if (frames.empty()) {
     throw std::runtime_error(args.folder + ": no depth frame with a ground-truth pose (" +
                              std::to_string(sequence.frames_without_pose) + " without one)");
+  }
+  if (!args.save_scans_dir.empty()) {  // made before the first frame, as render_frames does
+    std::error_code error;
+    std::filesystem::create_directories(args.save_scans_dir, error);
+    if (!std::filesystem::is_directory(args.save_scans_dir)) {
+      throw std::runtime_error("--save-scans " + args.save_scans_dir + ": cannot make the folder" +
+                               (error ? " (" + error.message() + ")" : std::string()));
+    }
   }
   std::unique_ptr<pe::AtomicFile> stats;  // written line by line, in place only at the end
   if (!args.stats_path.empty()) stats = std::make_unique<pe::AtomicFile>(args.stats_path);

@@ -168,6 +168,24 @@ TEST(WorldMapTum, BuildMapRefusesABadBlockGrid) {
   }
 }
 
+// --save-scans makes its folder before the first frame; a folder it cannot make stops build_map
+// with one line (bad input: exit status 1) instead of a failure in every frame.
+TEST(WorldMapTum, BuildMapMakesTheScansFolderOrRefusesIt) {
+  const std::string map = tempPath("scans_map.ply");
+  const std::string folder = tempPath("scans_made") + "/inner";
+  const testing::CliRun made =
+      testing::runCli(PE_BUILD_MAP, std::string(PE_TUM_DIR) + " --max-frames 1 --output " + map +
+                                        " --save-scans " + folder);
+  ASSERT_EQ(made.status, 0) << made.output;
+  EXPECT_TRUE(std::ifstream(folder + "/scan_0000.ply").good()) << made.output;
+  const testing::CliRun refused =
+      testing::runCli(PE_BUILD_MAP, std::string(PE_TUM_DIR) + " --max-frames 1 --output " + map +
+                                        " --save-scans " + map + "/inside_a_file");
+  EXPECT_EQ(refused.status, 1) << refused.output;
+  EXPECT_NE(refused.output.find("--save-scans"), std::string::npos) << refused.output;
+  EXPECT_EQ(testing::lineCount(refused.output), 1) << refused.output;
+}
+
 // build_map on the first 60 shipped frames gives the same map under four malloc settings. The
 // corefinement numbers its output by heap addresses, and the re-simplification breaks ties by
 // index: without renumbering each union's result by its geometry (canonicalMesh) the four maps
