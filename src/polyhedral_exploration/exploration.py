@@ -16,6 +16,9 @@ import numpy as np
 
 COMPLETE, TIME_LIMIT, STUCK = "complete", "time_limit", "stuck"
 
+# Metres: viewpoints nearer each other than this are one viewpoint.
+SAME_VIEWPOINT_M = 0.1
+
 
 class ExplorationConfig(object):
     """The loop's settings (the node's private parameters of the same names)."""
@@ -76,7 +79,7 @@ class ExplorationConfig(object):
 
     def goal_bounds(self):
         """The bounds in which frontiers are goals: `bounds` without the top_margin layer."""
-        return self.bounds[:5] + (max(self.bounds[5] - self.top_margin, self.bounds[2]),)
+        return self.bounds[:5] + (self.bounds[5] - self.top_margin,)
 
     def contains(self, point):
         p = np.asarray(point, dtype=float)
@@ -331,7 +334,7 @@ class Explorer(object):
                         continue
                     point = np.asarray(centroid, dtype=float) - \
                         scale * c.view_distance * direction
-                    if all(np.linalg.norm(point - p) >= 0.1 for p, _ in candidates):
+                    if all(np.linalg.norm(point - p) >= SAME_VIEWPOINT_M for p, _ in candidates):
                         candidates.append((point, math.atan2(direction[1], direction[0])))
         return candidates
 
@@ -344,7 +347,8 @@ class Explorer(object):
             tried = 0
             views = self.viewpoints(frontier, normal, frontier - obs.position)
             if keep is not None:  # first, and once
-                views = [keep] + [v for v in views if np.linalg.norm(v[0] - keep[0]) >= 0.1]
+                views = [keep] + [v for v in views
+                                  if np.linalg.norm(v[0] - keep[0]) >= SAME_VIEWPOINT_M]
             for view, yaw in views:
                 if tried >= self.config.max_viewpoints:
                     break

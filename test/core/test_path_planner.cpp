@@ -269,7 +269,7 @@ TEST(PathPlanner, GoalFiltersAndBlacklist) {
 
 // A frontier is a goal only when the unknown just beyond it (kBeyondFrontierM along its normal)
 // lies inside the bounds: a frontier on the bounds' face is not.
-TEST(PathPlanner, AFrontierWithTooLittleUnknownInsideTheBoundsIsNoGoal) {
+TEST(PathPlanner, AFrontierOnABoundsFaceIsNoGoal) {
   // A room 4 x 1.2 x 1.6 m whose ceiling (z = 1.6) is a view's side face, facing up.
   auto types = allOf(kObstacle);
   types[5] = FaceType::kFrontierSide;
