@@ -15,6 +15,7 @@ find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(PNG REQUIRED)
 find_package(embree 3 REQUIRED)
+find_package(octomap REQUIRED)
 
 catkin_python_setup()
 add_message_files(FILES LoopReady.msg PolyhedralMap.msg RobotStatus.msg ScanStats.msg)
@@ -24,11 +25,11 @@ generate_dynamic_reconfigure_options(cfg/Mapper.cfg)
 
 catkin_package(
   INCLUDE_DIRS include
-  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_nodelets
+  LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_octomap ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS
     dynamic_reconfigure geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
     tf2_ros visualization_msgs
-  DEPENDS CGAL EIGEN3 PNG
+  DEPENDS CGAL EIGEN3 OCTOMAP PNG
 )
 
 include_directories(include)
@@ -91,6 +92,12 @@ add_library(${PROJECT_NAME}_sim
 target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_core embree)
 set_target_properties(${PROJECT_NAME}_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
+# ---- the voxel baseline, ROS-free: depth frames into an OctoMap OcTree ---------------------------
+add_library(${PROJECT_NAME}_octomap src/core/octomap_insertion.cpp)
+target_include_directories(${PROJECT_NAME}_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_octomap PUBLIC ${PROJECT_NAME}_core ${OCTOMAP_LIBRARIES})
+set_target_properties(${PROJECT_NAME}_octomap PROPERTIES POSITION_INDEPENDENT_CODE ON)
+
 # ---- command-line tools -----------------------------------------------------------------------------
 add_library(${PROJECT_NAME}_tools STATIC
   src/tools/map_options.cpp src/tools/planner_options.cpp src/tools/scan_options.cpp)
@@ -111,6 +118,12 @@ target_link_libraries(observable_surface ${PROJECT_NAME}_tools ${PROJECT_NAME}_s
 
 add_executable(render_frames src/tools/render_frames_main.cpp)
 target_link_libraries(render_frames ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
+
+add_executable(octomap_frames src/tools/octomap_frames_main.cpp)
+target_link_libraries(octomap_frames ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)
+
+add_executable(heldout_eval src/tools/heldout_eval_main.cpp)
+target_link_libraries(heldout_eval ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)
 
 # ---- ROS: the mapper nodelet (conversions, parameters, TF, publishing) -------------------------
 add_library(${PROJECT_NAME}_nodelets
@@ -133,11 +146,11 @@ add_executable(planner_bench bench/planner_bench.cpp)
 target_link_libraries(planner_bench ${PROJECT_NAME}_tools)
 
 # ---- install ------------------------------------------------------------------------------------
-install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_sim
+install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_octomap ${PROJECT_NAME}_sim
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS build_map observable_surface plan_path planner_bench reduction_bench
+install(TARGETS build_map heldout_eval observable_surface octomap_frames plan_path planner_bench reduction_bench
   render_frames scan_to_polyhedron simulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -181,8 +194,11 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_world_map_tum.cpp
     test/core/test_path_planner.cpp
     test/core/test_sim.cpp
+    test/core/test_octomap_insertion.cpp
+    test/core/test_octomap_tools.cpp
   )
-  target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_tools)
+  target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_octomap
+    ${PROJECT_NAME}_tools)
   target_compile_definitions(test_core PRIVATE
     PE_TUM_DIR="${PE_TUM_DIR}"
     PE_SCENES_DIR="${PE_REPO_ROOT}/../shared/data/scenes"
@@ -190,8 +206,10 @@ if(CATKIN_ENABLE_TESTING)
     PE_CFG_DIR="${PE_REPO_ROOT}/cfg"
     PE_SCAN_TO_POLYHEDRON="$<TARGET_FILE:scan_to_polyhedron>"
     PE_PLAN_PATH="$<TARGET_FILE:plan_path>"
-    PE_BUILD_MAP="$<TARGET_FILE:build_map>")
-  add_dependencies(test_core scan_to_polyhedron plan_path build_map)
+    PE_BUILD_MAP="$<TARGET_FILE:build_map>"
+    PE_OCTOMAP_FRAMES="$<TARGET_FILE:octomap_frames>"
+    PE_HELDOUT_EVAL="$<TARGET_FILE:heldout_eval>")
+  add_dependencies(test_core scan_to_polyhedron plan_path build_map octomap_frames heldout_eval)
 
   # Fuzz tests of the readers and the pipeline's inputs (bounded: a minute or two); the binary
   # counts its heap (heap_meter.cpp replaces operator new).

@@ -12,7 +12,7 @@ TUM := $(abspath $(REPO)/../shared/data/tum/rgbd_dataset_freiburg1_xyz)
 DEVEL := $(WS)/devel
 BIN := $(DEVEL)/lib/polyhedral_exploration
 
-.PHONY: deps build test demo bench bench-explore format lint clean
+.PHONY: deps build test demo bench bench-explore bench-maps format lint clean
 
 deps:
 	@bash tools/install_deps.sh
@@ -57,6 +57,11 @@ bench: build
 # building takes tens of minutes); tables in bench/results/exploration_bench.*.
 bench-explore: build
 	@source $(DEVEL)/setup.bash && /usr/bin/python3 bench/exploration_bench.py --out $(OUT)/explore_bench
+
+# The polyhedral map beside OctoMap at 5 and 2 cm (the shipped frames held out, and a built-in
+# scene's frames against its ground truth); tables in bench/results/map_comparison.*.
+bench-maps: build
+	@source $(DEVEL)/setup.bash && /usr/bin/python3 bench/map_comparison_bench.py --out $(OUT)/map_comparison
 
 format:
 	@clang-format -i $$(git ls-files '*.cpp' '*.h')

@@ -19,6 +19,7 @@
   <depend>cgal</depend>
   <depend>libpng-dev</depend>
   <depend>libembree-dev</depend>
+  <depend>octomap</depend>
   <depend>dynamic_reconfigure</depend>
   <depend>geometry_msgs</depend>
   <depend>nav_msgs</depend>

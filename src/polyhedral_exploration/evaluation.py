@@ -6,7 +6,10 @@ the ground truth's surface samples. Distances to a surface are taken to dense sa
 apart by default), which overstates each by at most about half that spacing.
 
 The ground truth is the samples PLY that `observable_surface` writes (float x y z, uchar
-observable); the map is a typed polyhedron PLY as build_map, save_map and explore write it.
+observable); the map is a typed polyhedron PLY as build_map, save_map and explore write it, or an
+OctoMap binary tree (.bt, octomap_frames), whose surface samples are the centres of its occupied
+voxels (a voxel's faces would lie up to a voxel from a surface on a voxel boundary, which the
+noise spreads over the voxels on both sides of it).
 """
 import math
 
@@ -124,6 +127,78 @@ def read_map_obstacles(path):
     return vertices[faces[ply["face"]["type"] == OBSTACLE]]
 
 
+OCTOMAP_DEPTH = 16  # levels of an OctoMap OcTree: keys of 16 bits, centred on 2^15
+
+
+def read_octomap(path):
+    """The leaves of an OctoMap binary tree (.bt) as (keys, sizes, occupied, resolution): the
+    finest-level key (N, 3) of each leaf's lowest corner, its edge in finest voxels (a power of
+    two: pruned leaves are larger) and whether it is occupied; the voxel edge in metres."""
+    with open(path, "rb") as f:
+        data = f.read()
+    start = data.find(b"\ndata\n")
+    if not data.startswith(b"# Octomap OcTree binary file") or start < 0:
+        raise PlyError("%s: not an OctoMap binary tree (.bt)" % path)
+    header = dict(line.split(None, 1) for line in
+                  data[:start].decode("latin-1").splitlines()[1:] if line and line[0] != "#")
+    try:
+        resolution = float(header["res"])
+    except (KeyError, ValueError):
+        raise PlyError("%s: no resolution ('res') in the header" % path)
+    if header.get("id", "").strip() != "OcTree" or not (math.isfinite(resolution) and
+                                                         resolution > 0):
+        raise PlyError("%s: not an OcTree of a positive resolution" % path)
+    body = np.frombuffer(data, dtype=np.uint8, offset=start + 6)
+    keys, sizes, occupied = [], [], []
+    stack = [((0, 0, 0), 1 << OCTOMAP_DEPTH)] if len(body) else []  # nodes to read, in order
+    position = 0
+    while stack:
+        corner, size = stack.pop()
+        if position + 2 > len(body):
+            raise PlyError("%s: the tree's data ends early" % path)
+        bits = int(body[position]) | (int(body[position + 1]) << 8)
+        position += 2
+        half = size // 2
+        inner = []
+        for child in range(8):
+            code = (bits >> (2 * child)) & 3  # 1: free leaf, 2: occupied leaf, 3: inner node
+            if code == 0:
+                continue
+            offset = (corner[0] + half * (child & 1), corner[1] + half * ((child >> 1) & 1),
+                      corner[2] + half * ((child >> 2) & 1))
+            if code == 3:
+                if half == 1:
+                    raise PlyError("%s: the tree is deeper than %d levels" % (path, OCTOMAP_DEPTH))
+                inner.append((offset, half))
+            else:
+                keys.append(offset)
+                sizes.append(half)
+                occupied.append(code == 2)
+        stack.extend(reversed(inner))  # children are read depth first, in child order
+    if position != len(body):
+        raise PlyError("%s: %d bytes after the tree's data" % (path, len(body) - position))
+    return (np.array(keys, dtype=np.int64).reshape(-1, 3), np.array(sizes, dtype=np.int64),
+            np.array(occupied, dtype=bool), resolution)
+
+
+def octomap_occupied_centres(keys, sizes, occupied, resolution):
+    """The centres (N, 3) of an OcTree's occupied voxels at its finest level, metres (a pruned
+    leaf counts as its finest voxels). Every point of a voxel lies within half its diagonal (4.3
+    cm at 5 cm) of its centre, so a voxel holding the surface is never farther than that."""
+    finest = [np.zeros((0, 3), dtype=np.int64)]
+    for key, size in zip(keys[occupied], sizes[occupied]):
+        r = np.arange(size)
+        grid = np.stack(np.meshgrid(r, r, r, indexing="ij"), axis=-1).reshape(-1, 3)
+        finest.append(key + grid)
+    voxels = np.concatenate(finest)
+    return (voxels - (1 << (OCTOMAP_DEPTH - 1)) + 0.5) * resolution
+
+
+def read_octomap_obstacles(path):
+    """An OctoMap binary tree's occupied voxel centres (octomap_occupied_centres), metres."""
+    return octomap_occupied_centres(*read_octomap(path))
+
+
 def read_ground_truth(path):
     """The observable ground-truth samples (M, 3) of an observable_surface PLY, and all of them."""
     v = read_ply(path).get("vertex", {})
@@ -166,11 +241,17 @@ def _tree(points):
 
 
 def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=10000.0,
-             seed=1):
-    """The figures of one map against its ground truth (a dict; distances in metres)."""
-    map_samples = sample_triangles(map_triangles, map_per_m2, seed)
-    result = {"threshold_m": threshold, "ground_truth_samples": int(len(observable)),
-              "map_obstacle_area_m2": float(triangle_areas(map_triangles).sum())}
+             seed=1, map_points=None):
+    """The figures of one map against its ground truth (a dict; distances in metres). The map is
+    its obstacle triangles, sampled map_per_m2, or (map_points given, map_triangles None) its
+    surface samples themselves, as an OcTree's occupied voxel centres."""
+    result = {"threshold_m": threshold, "ground_truth_samples": int(len(observable))}
+    if map_points is None:
+        map_samples = sample_triangles(map_triangles, map_per_m2, seed)
+        result["map_obstacle_area_m2"] = float(triangle_areas(map_triangles).sum())
+    else:
+        map_samples = np.asarray(map_points, dtype=float).reshape(-1, 3)
+        result["map_surface_points"] = int(len(map_samples))
     if len(observable) == 0:
         raise ValueError("the ground truth has no observable sample")
     if len(map_samples) == 0:

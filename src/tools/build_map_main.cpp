@@ -23,6 +23,7 @@
 #include "polyhedral_exploration/core/value_check.h"
 #include "polyhedral_exploration/core/world_map.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
+#include "polyhedral_exploration/tools/frame_selection.h"
 #include "polyhedral_exploration/tools/json_writer.h"
 #include "polyhedral_exploration/tools/map_options.h"
 #include "polyhedral_exploration/tools/progress_bar.h"
@@ -134,12 +135,6 @@ Arguments parseArguments(int argc, char** argv) {
   return args;
 }
 
-double median(std::vector<double> values) {
-  if (values.empty()) return 0.0;
-  std::nth_element(values.begin(), values.begin() + values.size() / 2, values.end());
-  return values[values.size() / 2];
-}
-
 int run(const Arguments& args) {
   if (!pe::keepFreedMemoryForReuse()) {  // frame after frame: no page faults for the same buffers
     std::fprintf(stderr, "%s: mallopt refused; frames may page-fault more\n", kProgram);
@@ -149,11 +144,8 @@ int run(const Arguments& args) {
                                                      ? pe::WorldMap(args.map)
                                                      : pe::loadMap(args.load_path, args.map));
   const pe::WorldMap& map = pipeline.map();
-  std::vector<const pe::TumFrame*> frames;
-  for (size_t i = 0; i < sequence.frames.size(); i += args.every)
-    frames.push_back(&sequence.frames[i]);
-  if (args.max_frames > 0 && static_cast<int>(frames.size()) > args.max_frames)
-    frames.resize(args.max_frames);
+  const std::vector<const pe::TumFrame*> frames =
+      pe::selectFrames(sequence, 0, args.every, args.max_frames);
   if (frames.empty()) {
     throw std::runtime_error(args.folder + ": no depth frame with a ground-truth pose (" +
                              std::to_string(sequence.frames_without_pose) + " without one)");
@@ -280,7 +272,7 @@ int run(const Arguments& args) {
   std::printf("  new views   %zu of the frames were scanned (the rest repeat a keyframe's view)\n",
               scan_ms.size());
   std::printf("  per view    median scan %.1f ms, union %.1f ms, simplify %.1f ms\n",
-              median(scan_ms), median(union_ms), median(simplify_ms));
+              pe::median(scan_ms), pe::median(union_ms), pe::median(simplify_ms));
   std::printf(
       "  map         %d blocks, %d faces, %d vertices, %.2f MB; obstacle %.2f m^2, frontier %.2f "
       "m^2, "

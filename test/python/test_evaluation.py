@@ -1,6 +1,6 @@
 """pytest: evaluate_map's figures on maps whose answers are known (a unit box's faces as the
-ground truth): the map equal to it, missing one face, shifted by 3 and by 7 cm; and its PLY
-reader on bad files."""
+ground truth): the map equal to it, missing one face, shifted by 3 and by 7 cm; its OctoMap reader
+and voxel surface on trees written by hand; and its readers on bad files."""
 import os
 import subprocess
 import sys
@@ -8,8 +8,9 @@ import sys
 import numpy as np
 import pytest
 
-from polyhedral_exploration.evaluation import PlyError, evaluate, read_ground_truth, \
-    read_map_obstacles, sample_triangles
+from polyhedral_exploration.evaluation import OCTOMAP_DEPTH, PlyError, evaluate, \
+    octomap_occupied_centres, read_ground_truth, read_map_obstacles, read_octomap, \
+    read_octomap_obstacles, sample_triangles
 
 SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "evaluate_map")
 
@@ -89,7 +90,65 @@ def test_the_cli_reports_bad_input_in_one_line_and_exit_1(tmp_path):
                          env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
     assert run.returncode == 1
     assert run.stderr.strip().count("\n") == 0 and "bad.ply" in run.stderr
+    tree = subprocess.run([sys.executable, SCRIPT, "--octomap", bad, "--ground-truth", bad],
+                          capture_output=True, text=True,
+                          env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
+    assert tree.returncode == 1 and tree.stderr.strip().count("\n") == 0
+    assert "not an OctoMap" in tree.stderr
     usage = subprocess.run([sys.executable, SCRIPT, "--map", bad, "--ground-truth", bad,
                             "--threshold", "nan"], capture_output=True, text=True,
                            env=dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path)))
     assert usage.returncode == 2
+
+
+def octomap_bt(leaves, resolution=0.05):
+    """An OctoMap binary tree (.bt) of finest-level leaves {child index at the last level: 1 free,
+    2 occupied}, all in the finest node whose lowest corner is the world origin."""
+    # The path from the root to that node: child 7 (x, y, z >= 0) first, then child 0.
+    nodes = [3 << 14] + [3] * (OCTOMAP_DEPTH - 2)
+    nodes.append(sum(code << (2 * child) for child, code in leaves.items()))
+    data = b"".join(int(n).to_bytes(2, "little") for n in nodes)
+    return (b"# Octomap OcTree binary file\nid OcTree\nsize %d\nres %g\ndata\n"
+            % (len(nodes) + len(leaves), resolution)) + data
+
+
+def test_an_octomap_trees_leaves_and_voxel_centres_are_read_exactly(tmp_path):
+    # Voxels 0 and 1 (x and x + 5 cm) occupied, voxel 2 (y + 5 cm) free.
+    path = write(tmp_path / "two.bt", octomap_bt({0: 2, 1: 2, 2: 1}))
+    keys, sizes, occupied, resolution = read_octomap(path)
+    origin = 1 << (OCTOMAP_DEPTH - 1)
+    assert resolution == pytest.approx(0.05) and list(sizes) == [1, 1, 1]
+    assert sorted(map(tuple, keys[occupied].tolist())) == \
+        [(origin, origin, origin), (origin + 1, origin, origin)]
+    assert keys[~occupied].tolist() == [[origin, origin + 1, origin]]
+    centres = read_octomap_obstacles(path)
+    assert np.allclose(sorted(centres.tolist()), [(0.025, 0.025, 0.025), (0.075, 0.025, 0.025)])
+    # A pruned leaf (one level up, 10 cm) counts as its 8 finest voxels.
+    pruned = octomap_occupied_centres(np.array([[origin, origin, origin]]), np.array([2]),
+                                      np.array([True]), 0.05)
+    assert len(pruned) == 8 and np.allclose(pruned.mean(0), (0.05, 0.05, 0.05))
+
+
+def test_a_voxel_map_of_a_surface_is_complete_and_accurate_within_half_a_voxel():
+    # The plane z = 0.01 over 1 x 1 m, in the 5 cm voxels that hold it.
+    truth = np.stack(np.meshgrid(np.linspace(0, 1, 101), np.linspace(0, 1, 101), [0.01],
+                                 indexing="ij"), axis=-1).reshape(-1, 3)
+    origin = 1 << (OCTOMAP_DEPTH - 1)
+    keys = np.array([[origin + i, origin + j, origin] for i in range(20) for j in range(20)])
+    centres = octomap_occupied_centres(keys, np.ones(len(keys), dtype=np.int64),
+                                       np.ones(len(keys), dtype=bool), 0.05)
+    result = evaluate(None, truth, truth, map_points=centres)
+    assert result["completion_ratio"] == 1.0
+    assert result["accuracy_m"] == pytest.approx(0.015, abs=0.002)  # the centres at z = 0.025
+
+
+def test_bad_octomap_trees_are_one_error_naming_the_file(tmp_path):
+    good = octomap_bt({0: 2})
+    cases = {"truncated": good[:-3], "trailing": good + b"\0\0", "header": good.replace(b"binary", b"text"),
+             "resolution": good.replace(b"res 0.05", b"res -1"), "empty": b"",
+             "color": good.replace(b"id OcTree", b"id ColorOcTree")}
+    for name, data in cases.items():
+        path = write(tmp_path / (name + ".bt"), data)
+        with pytest.raises(PlyError) as error:
+            read_octomap(path)
+        assert path in str(error.value), name
