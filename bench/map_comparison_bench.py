@@ -115,7 +115,7 @@ def scene_rows(out, exploration):
 def table(tum, scene):
     lines = ["| frames | map | held-out within 5 cm | held-out contradicted | completion ratio at "
              "5 cm | accuracy cm | file bytes | memory bytes | memory / OctoMap 5 cm | "
-             "ms a frame (median) |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "ms a frame |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for frames, rows in (("TUM fr1/xyz, held out", tum), ("room_1x1, exploration", scene)):
         ref = {r["map"]: r for r in rows}["octomap 5 cm"]
         for r in rows:
@@ -123,9 +123,13 @@ def table(tum, scene):
                     if "heldout_near" in r else " | ")
             truth = ("%.3f | %.1f" % (r["completion_ratio"], 100 * r["accuracy_m"])
                      if "completion_ratio" in r else " | ")
-            lines.append("| %s | %s | %s | %s | %d | %d | %.3f | %.0f |" % (
+            # The polyhedral map unions keyframes only: its mean over all frames; a tree inserts
+            # every frame alike: its median.
+            ms = ("%.0f (mean)" % r["frame_ms_mean"] if r["frame_ms_mean"] is not None
+                  else "%.0f (median)" % r["frame_ms_median"])
+            lines.append("| %s | %s | %s | %s | %d | %d | %.3f | %s |" % (
                 frames, r["map"], held, truth, r["file_bytes"], r["memory_bytes"],
-                r["memory_bytes"] / ref["memory_bytes"], r["frame_ms_median"]))
+                r["memory_bytes"] / ref["memory_bytes"], ms))
     return "\n".join(lines)
 
 
@@ -139,15 +143,23 @@ def main():
     os.makedirs(args.out, exist_ok=True)
     tum, scene = tum_rows(args.out), scene_rows(args.out, args.exploration)
     print(json.dumps({"tum": tum, "scene": scene}, indent=1))
+    write_results(tum, scene, args.results)
+
+
+def write_results(tum, scene, folder):
     text = table(tum, scene)
     print(text)
-    os.makedirs(args.results, exist_ok=True)
-    with open(os.path.join(args.results, "map_comparison.json"), "w") as stream:
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, "map_comparison.json"), "w") as stream:
         json.dump({"tum": tum, "scene": scene}, stream, indent=1)
-    with open(os.path.join(args.results, "map_comparison.md"), "w") as stream:
+    with open(os.path.join(folder, "map_comparison.md"), "w") as stream:
         stream.write("# The polyhedral map beside OctoMap\n\n`make bench-maps` "
                      "(bench/map_comparison_bench.py): the same frames, poses and missing-data "
-                     "rule for both. Release build, one run.\n\n" + text + "\n")
+                     "rule for both. Release build, one run on a shared 2-core host (compare "
+                     "times within a run only). Held out: built from every second frame, tested "
+                     "on the others (heldout_eval). Exploration: the frames along the room_1x1 "
+                     "run's trajectory against its observable surface (evaluate_map).\n\n" +
+                     text + "\n")
 
 
 if __name__ == "__main__":
