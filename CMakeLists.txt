@@ -236,6 +236,7 @@ if(CATKIN_ENABLE_TESTING)
     DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
   add_rostest(test/ros/rviz_screenshot.test ARGS tum_folder:=${PE_TUM_DIR}
     DEPENDENCIES ${PROJECT_NAME}_nodelets build_map)
+  add_rostest(test/ros/evaluation_markers.test)
   # pytest: the Python readers of TUM folders and bags, tum_to_bag's all-or-nothing output, the
   # exploration loop's logic, the evaluation's figures.
   catkin_run_tests_target(pytest python pytest-python.xml

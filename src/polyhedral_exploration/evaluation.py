@@ -201,11 +201,17 @@ def read_octomap_obstacles(path):
 
 def read_ground_truth(path):
     """The observable ground-truth samples (M, 3) of an observable_surface PLY, and all of them."""
+    points, observable = read_ground_truth_samples(path)
+    return points[observable], points
+
+
+def read_ground_truth_samples(path):
+    """All samples (M, 3) of an observable_surface PLY and whether each is observable (M,)."""
     v = read_ply(path).get("vertex", {})
     if not all(k in v for k in ("x", "y", "z", "observable")):
         raise PlyError("%s: not ground-truth samples (x y z observable)" % path)
     points = np.stack([v["x"], v["y"], v["z"]], axis=1).astype(float)
-    return points[v["observable"] > 0], points
+    return points, v["observable"] > 0
 
 
 def triangle_areas(triangles):
@@ -265,3 +271,37 @@ def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=
                   accuracy_m=float(np.mean(to_truth)),
                   accuracy_p90_m=float(np.percentile(to_truth, 90)))
     return result
+
+
+# What an evaluation shows of each ground-truth sample (evaluate_map --publish).
+COVERED, MISSED, UNOBSERVABLE = 0, 1, 2
+
+
+def sample_states(map_triangles, points, observable, threshold=0.05, map_per_m2=10000.0,
+                  seed=1, map_points=None):
+    """For every ground-truth sample (points (M, 3), observable (M,) bool): COVERED within
+    `threshold` of the map's surface, MISSED, or UNOBSERVABLE; and for every map triangle, the
+    distance (metres) of its centroid to the nearest ground-truth sample (none for map_points)."""
+    samples = np.asarray(map_points, dtype=float).reshape(-1, 3) if map_points is not None \
+        else sample_triangles(map_triangles, map_per_m2, seed)
+    states = np.full(len(points), UNOBSERVABLE, dtype=np.uint8)
+    if len(samples):
+        to_map, _ = _tree(samples).query(points[observable], distance_upper_bound=threshold)
+        states[observable] = np.where(np.isfinite(to_map), COVERED, MISSED)
+    else:
+        states[observable] = MISSED
+    face_distances = np.zeros(0)
+    if map_triangles is not None and len(map_triangles) and len(points):
+        face_distances, _ = _tree(points).query(map_triangles.mean(axis=1))
+    return states, face_distances
+
+
+def distance_colours(distances, scale):
+    """RGB (N, 3) in [0, 1] for distances (metres): blue at 0 to yellow at `scale` and beyond."""
+    t = np.clip(np.asarray(distances, dtype=float) / scale, 0.0, 1.0)[:, None]
+    return (1.0 - t) * np.array([0.1, 0.3, 1.0]) + t * np.array([1.0, 0.9, 0.1])
+
+
+STATE_COLOURS = np.array([[0.1, 0.8, 0.1],   # covered: green
+                          [0.9, 0.1, 0.9],   # missed: magenta
+                          [0.5, 0.5, 0.5]])  # unobservable: grey

@@ -8,7 +8,8 @@ import sys
 import numpy as np
 import pytest
 
-from polyhedral_exploration.evaluation import OCTOMAP_DEPTH, PlyError, evaluate, \
+from polyhedral_exploration.evaluation import COVERED, MISSED, OCTOMAP_DEPTH, UNOBSERVABLE, \
+    distance_colours, sample_states, PlyError, evaluate, \
     octomap_occupied_centres, read_ground_truth, read_map_obstacles, read_octomap, \
     read_octomap_obstacles, sample_triangles
 
@@ -152,3 +153,20 @@ def test_bad_octomap_trees_are_one_error_naming_the_file(tmp_path):
         with pytest.raises(PlyError) as error:
             read_octomap(path)
         assert path in str(error.value), name
+
+
+def test_each_sample_is_covered_missed_or_unobservable_and_faces_carry_their_distance(truth):
+    samples, _ = truth
+    triangles = box_triangles()
+    observable = samples[:, 2] > 1e-9  # the bottom face (z = 0) is not observable
+    without_top = triangles[[i for i in range(12) if not np.all(triangles[i][:, 2] == 1.0)]]
+    states, distances = sample_states(without_top + [0.0, 0.0, 0.01], samples, observable)
+    top = samples[:, 2] > 1.0 - 1e-9
+    inner = np.all((samples[:, :2] > 0.06) & (samples[:, :2] < 0.94), axis=1)  # > 5 cm from sides
+    assert np.all(states[~observable] == UNOBSERVABLE)
+    assert np.all(states[top & inner] == MISSED) and (top & inner).any()
+    assert np.all(states[observable & ~top] == COVERED)
+    assert len(distances) == len(without_top) and np.all(distances < 0.02)
+    colours = distance_colours([0.0, 0.025, 0.05, 1.0], 0.05)
+    assert np.allclose(colours[0], (0.1, 0.3, 1.0)) and np.allclose(colours[2], colours[3])
+    assert np.all((colours >= 0) & (colours <= 1))
