@@ -17,6 +17,7 @@ import numpy as np
 from scipy.spatial import cKDTree
 
 OBSTACLE = 0  # the map PLY's face type of observed surface
+FRONTIER_TYPES = (1, 3)  # its frontier types, first and last: far, side, occlusion
 
 _PLY_TYPES = {"char": "i1", "int8": "i1", "uchar": "u1", "uint8": "u1", "short": "i2",
               "int16": "i2", "ushort": "u2", "uint16": "u2", "int": "i4", "int32": "i4",
@@ -112,8 +113,9 @@ def read_ply(path):
     return result
 
 
-def read_map_obstacles(path):
-    """The map's obstacle triangles as an (N, 3, 3) array of corners, metres."""
+def read_map_faces(path):
+    """The map's triangles (N, 3, 3), metres, and their face types (N,) (the map PLY's types: 0
+    obstacle, 1-3 frontier far, side and occlusion, 4 block wall)."""
     ply = read_ply(path)
     if "vertex" not in ply or "face" not in ply or "type" not in ply["face"]:
         raise PlyError("%s: not a typed polyhedron (vertices, and faces with a type)" % path)
@@ -124,7 +126,24 @@ def read_map_obstacles(path):
         raise PlyError("%s: a face names a vertex the file does not have" % path)
     if not np.all(np.isfinite(vertices)):
         raise PlyError("%s: a vertex is not finite" % path)
-    return vertices[faces[ply["face"]["type"] == OBSTACLE]]
+    return vertices[faces].reshape(-1, 3, 3), np.asarray(ply["face"]["type"]).astype(int)
+
+
+def read_map_obstacles(path):
+    """The map's obstacle triangles as an (N, 3, 3) array of corners, metres."""
+    triangles, types = read_map_faces(path)
+    return triangles[types == OBSTACLE]
+
+
+def frontier_area(triangles, types, bounds=None):
+    """Square metres of frontier faces (types 1-3), those with their centroid inside `bounds`
+    (xmin ymin zmin xmax ymax zmax) when given."""
+    frontier = triangles[(types >= FRONTIER_TYPES[0]) & (types <= FRONTIER_TYPES[1])]
+    if bounds is not None and len(frontier):
+        centroids = frontier.mean(axis=1)
+        inside = np.all((centroids >= bounds[:3]) & (centroids <= bounds[3:]), axis=1)
+        frontier = frontier[inside]
+    return float(triangle_areas(frontier).sum())
 
 
 OCTOMAP_DEPTH = 16  # levels of an OctoMap OcTree: keys of 16 bits, centred on 2^15

@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from polyhedral_exploration.evaluation import COVERED, MISSED, OCTOMAP_DEPTH, UNOBSERVABLE, \
-    distance_colours, sample_states, PlyError, evaluate, \
+    distance_colours, frontier_area, sample_states, PlyError, evaluate, \
     octomap_occupied_centres, read_ground_truth, read_map_obstacles, read_octomap, \
     read_octomap_obstacles, sample_triangles
 
@@ -170,3 +170,12 @@ def test_each_sample_is_covered_missed_or_unobservable_and_faces_carry_their_dis
     colours = distance_colours([0.0, 0.025, 0.05, 1.0], 0.05)
     assert np.allclose(colours[0], (0.1, 0.3, 1.0)) and np.allclose(colours[2], colours[3])
     assert np.all((colours >= 0) & (colours <= 1))
+
+
+def test_the_frontier_area_counts_frontier_faces_inside_the_bounds():
+    triangles = np.array([[[0, 0, 0], [1, 0, 0], [0, 1, 0]]] * 5, dtype=float) + \
+        np.array([0.0, 0.0, 0.0, 0.0, 5.0])[:, None, None]  # the last one 5 m away in x, y, z
+    types = np.array([0, 1, 2, 4, 3])  # obstacle, far, side, block wall, occlusion
+    assert frontier_area(triangles, types) == pytest.approx(1.5)
+    assert frontier_area(triangles, types, np.array([-1, -1, -1, 2, 2, 2.0])) == \
+        pytest.approx(1.0)
