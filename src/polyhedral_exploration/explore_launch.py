@@ -29,11 +29,15 @@ def run_explore_sim(log_path, timeout_s=None, **args):
                               timeout=timeout_s, check=False)
 
 
-def observable_surface(scene, bounds, start, output, density=None):
-    """The ground-truth samples of `scene` observable from the free space reachable from
-    `start` (x y z) within `bounds`, written to `output` (observable_surface)."""
+def observable_surface(scene, bounds, start, output, density=None, trajectory=None, check=True):
+    """The ground-truth samples of `scene` within `bounds`, written to `output`
+    (observable_surface): marked observable from the free space reachable from `start` (x y z),
+    or from the poses of `trajectory` (a TUM file) when given. The CompletedProcess (stderr kept:
+    the tool's one-line reason when it fails)."""
     command = ["rosrun", "polyhedral_exploration", "observable_surface", "--scene", scene,
-               "--bounds", words(bounds), "--start", words(start[:3]), "--output", output]
+               "--bounds", words(bounds), "--output", output]
+    command += ["--trajectory", trajectory] if trajectory else ["--start", words(start[:3])]
     if density is not None:
         command += ["--density", str(density)]
-    subprocess.run(command, check=True, stdout=subprocess.DEVNULL)
+    return subprocess.run(command, check=check, stdout=subprocess.DEVNULL, stderr=subprocess.PIPE,
+                          text=True)

@@ -1,6 +1,7 @@
 """pytest: evaluate_map's figures on maps whose answers are known (a unit box's faces as the
 ground truth): the map equal to it, missing one face, shifted by 3 and by 7 cm; its OctoMap reader
 and voxel surface on trees written by hand; and its readers on bad files."""
+import json
 import os
 import subprocess
 import sys
@@ -9,7 +10,7 @@ import numpy as np
 import pytest
 
 from polyhedral_exploration.evaluation import COVERED, MISSED, OCTOMAP_DEPTH, UNOBSERVABLE, \
-    distance_colours, frontier_area, sample_states, PlyError, evaluate, \
+    distance_colours, frontier_area, read_ground_truth_samples, sample_states, PlyError, evaluate, \
     octomap_occupied_centres, read_ground_truth, read_map_obstacles, read_octomap, \
     read_octomap_obstacles, sample_triangles
 
@@ -179,3 +180,47 @@ def test_the_frontier_area_counts_frontier_faces_inside_the_bounds():
     assert frontier_area(triangles, types) == pytest.approx(1.5)
     assert frontier_area(triangles, types, np.array([-1, -1, -1, 2, 2, 2.0])) == \
         pytest.approx(1.0)
+
+
+def ascii_mesh_ply(path, triangles, types=None):
+    """An ASCII PLY of triangles (a scene mesh; with types, a typed map)."""
+    vertices = np.asarray(triangles, dtype=float).reshape(-1, 3)
+    with open(path, "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex %d\nproperty double x\nproperty double y\n"
+                "property double z\nelement face %d\nproperty list uchar int vertex_indices\n"
+                % (len(vertices), len(triangles)))
+        f.write("property uchar type\nend_header\n" if types is not None else "end_header\n")
+        for v in vertices:
+            f.write("%.6f %.6f %.6f\n" % tuple(v))
+        for i in range(len(triangles)):
+            f.write("3 %d %d %d%s\n" % (3 * i, 3 * i + 1, 3 * i + 2,
+                                          "" if types is None else " %d" % types[i]))
+    return str(path)
+
+
+def test_the_cli_culls_a_scene_to_a_trajectorys_views_and_refuses_a_bad_one(tmp_path):
+    # A 4 x 4 x 3 m box room (centred at 0, 0, 1.5), its faces as the map, seen from one pose at
+    # its centre looking along +x: only what that view saw is ground truth, all of it covered.
+    room = (box_triangles() - 0.5) * [4.0, 4.0, 3.0] + [0.0, 0.0, 1.5]
+    scene = ascii_mesh_ply(tmp_path / "room.ply", room)
+    map_path = ascii_mesh_ply(tmp_path / "map.ply", room, [0] * len(room))
+    trajectory = tmp_path / "trajectory.txt"
+    # Optical frame looking along world +x: z forward = x, x right = -y, y down = -z.
+    trajectory.write_text("1.0 0 0 1.5 -0.5 0.5 -0.5 0.5\n")
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    base = [sys.executable, SCRIPT, "--map", map_path, "--scene", scene, "--bounds", "-2", "-2",
+            "0", "2", "2", "3"]
+    run = subprocess.run(base + ["--trajectory", str(trajectory), "--output",
+                                 str(tmp_path / "eval.json")], capture_output=True, text=True,
+                         env=env)
+    assert run.returncode == 0, run.stderr
+    result = json.load(open(tmp_path / "eval.json"))
+    truth, observable = read_ground_truth_samples(str(tmp_path / "eval_ground_truth.ply"))
+    seen = truth[observable]
+    assert result["completion_ratio"] > 0.99 and len(seen) > 100
+    assert np.all(seen[:, 0] > 0.0), "only what lies ahead of the camera"
+    trajectory.write_text("1.0 0 0 nan -0.5 0.5 -0.5 0.5\n")
+    bad = subprocess.run(base + ["--trajectory", str(trajectory)], capture_output=True,
+                         text=True, env=env)
+    assert bad.returncode == 1 and bad.stderr.strip().count("\n") == 0, bad.stderr
+    assert "trajectory.txt" in bad.stderr
