@@ -83,6 +83,7 @@ set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE 
 
 # ---- simulation, ROS-free: scene meshes, a Kinect rendered by ray casting (Embree), a robot ------
 add_library(${PROJECT_NAME}_sim
+  src/core/sim/claimed_free_space.cpp
   src/core/sim/depth_camera.cpp
   src/core/sim/holonomic_robot.cpp
   src/core/sim/observability.cpp
@@ -122,6 +123,9 @@ target_link_libraries(render_frames ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
 add_executable(octomap_frames src/tools/octomap_frames_main.cpp)
 target_link_libraries(octomap_frames ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)
 
+add_executable(claimed_free_space src/tools/claimed_free_space_main.cpp)
+target_link_libraries(claimed_free_space ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
+
 add_executable(heldout_eval src/tools/heldout_eval_main.cpp)
 target_link_libraries(heldout_eval ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)
 
@@ -150,7 +154,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_oc
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS build_map heldout_eval observable_surface octomap_frames plan_path planner_bench reduction_bench
+install(TARGETS build_map claimed_free_space heldout_eval observable_surface octomap_frames plan_path planner_bench reduction_bench
   render_frames scan_to_polyhedron simulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -196,6 +200,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_sim.cpp
     test/core/test_octomap_insertion.cpp
     test/core/test_octomap_tools.cpp
+    test/core/test_claimed_free_space.cpp
   )
   target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_octomap
     ${PROJECT_NAME}_tools)

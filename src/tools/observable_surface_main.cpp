@@ -82,16 +82,6 @@ void printHelp() {
          "Exit status: 0 ok, 1 bad input, 2 usage error.\n";
 }
 
-std::vector<double> numbers(const std::string& option, const char* text, size_t count) {
-  std::istringstream in(text);
-  std::vector<double> values;
-  for (std::string word; in >> word;) values.push_back(pe::parseDoubleOption(option, word.c_str()));
-  if (values.size() != count) {
-    throw pe::UsageError(option + " takes " + std::to_string(count) + " numbers");
-  }
-  return values;
-}
-
 Arguments parseArguments(int argc, char** argv) {
   Arguments args;
   const std::vector<option> options = {
@@ -116,21 +106,13 @@ Arguments parseArguments(int argc, char** argv) {
       case kScene:
         args.scene = value;
         return true;
-      case kBounds: {
-        const auto v = numbers("--bounds", value, 6);
-        args.bounds = Eigen::AlignedBox3d(Eigen::Vector3d(v[0], v[1], v[2]),
-                                          Eigen::Vector3d(v[3], v[4], v[5]));
-        if (!(args.bounds.min().array() < args.bounds.max().array()).all()) {
-          throw pe::UsageError("--bounds: every minimum must lie below its maximum");
-        }
+      case kBounds:
+        args.bounds = pe::parseBoxOption("--bounds", value);
         return true;
-      }
-      case kStart: {
-        const auto v = numbers("--start", value, 3);
-        args.start = Eigen::Vector3d(v[0], v[1], v[2]);
+      case kStart:
+        args.start = pe::parsePointOption("--start", value);
         args.has_start = true;
         return true;
-      }
       case kTrajectory:
         args.trajectory = value;
         return true;

@@ -12,6 +12,7 @@
 #include <string>
 #include <vector>
 
+#include "../common/box_scene.h"
 #include "polyhedral_exploration/core/sim/depth_camera.h"
 #include "polyhedral_exploration/core/sim/holonomic_robot.h"
 #include "polyhedral_exploration/core/sim/ray_caster.h"
@@ -25,16 +26,7 @@ namespace {
 // An axis-aligned box [lo, hi] as 12 triangles (either side may be seen).
 pe::SceneMesh boxScene(const Eigen::Vector3f& lo, const Eigen::Vector3f& hi) {
   pe::SceneMesh scene;
-  for (int i = 0; i < 8; ++i) {
-    scene.vertices.emplace_back(i & 1 ? hi.x() : lo.x(), i & 2 ? hi.y() : lo.y(),
-                                i & 4 ? hi.z() : lo.z());
-  }
-  const uint32_t quads[6][4] = {{0, 4, 6, 2}, {1, 3, 7, 5}, {0, 1, 5, 4},
-                                {2, 6, 7, 3}, {0, 2, 3, 1}, {4, 5, 7, 6}};
-  for (const auto& q : quads) {
-    scene.triangles.push_back({q[0], q[1], q[2]});
-    scene.triangles.push_back({q[0], q[2], q[3]});
-  }
+  pe::testing::appendBox(&scene, lo, hi);
   return scene;
 }
 

@@ -9,10 +9,13 @@
 #include <cstdlib>
 #include <exception>
 #include <new>
+#include <sstream>
 #include <stdexcept>
 #include <string>
 #include <utility>
 #include <vector>
+
+#include <Eigen/Geometry>
 
 namespace polyhedral_exploration {
 
@@ -47,6 +50,35 @@ inline bool parseFlagOption(const std::string& option, const char* text) {
   const int flag = parseIntOption(option, text);
   if (flag != 0 && flag != 1) throw UsageError(option + " takes 0 or 1");
   return flag == 1;
+}
+
+// A switch whose value is `count` numbers separated by spaces ("xmin ymin zmin xmax ymax zmax").
+inline std::vector<double> parseNumbersOption(const std::string& option, const char* text,
+                                              size_t count) {
+  std::istringstream in(text);
+  std::vector<double> values;
+  for (std::string word; in >> word;) values.push_back(parseDoubleOption(option, word.c_str()));
+  if (values.size() != count) {
+    throw UsageError(option + " takes " + std::to_string(count) + " numbers");
+  }
+  return values;
+}
+
+// A box switch ("xmin ymin zmin xmax ymax zmax"), every minimum below its maximum.
+inline Eigen::AlignedBox3d parseBoxOption(const std::string& option, const char* text) {
+  const std::vector<double> v = parseNumbersOption(option, text, 6);
+  const Eigen::AlignedBox3d box(Eigen::Vector3d(v[0], v[1], v[2]),
+                                Eigen::Vector3d(v[3], v[4], v[5]));
+  if (!(box.min().array() < box.max().array()).all()) {
+    throw UsageError(option + ": every minimum must lie below its maximum");
+  }
+  return box;
+}
+
+// A point switch ("x y z").
+inline Eigen::Vector3d parsePointOption(const std::string& option, const char* text) {
+  const std::vector<double> v = parseNumbersOption(option, text, 3);
+  return Eigen::Vector3d(v[0], v[1], v[2]);
 }
 
 // The tools' getopt_long loop. `options` is the tool's long-option table (not terminated; --help is
