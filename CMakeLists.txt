@@ -213,8 +213,10 @@ if(CATKIN_ENABLE_TESTING)
     PE_PLAN_PATH="$<TARGET_FILE:plan_path>"
     PE_BUILD_MAP="$<TARGET_FILE:build_map>"
     PE_OCTOMAP_FRAMES="$<TARGET_FILE:octomap_frames>"
-    PE_HELDOUT_EVAL="$<TARGET_FILE:heldout_eval>")
-  add_dependencies(test_core scan_to_polyhedron plan_path build_map octomap_frames heldout_eval)
+    PE_HELDOUT_EVAL="$<TARGET_FILE:heldout_eval>"
+    PE_CLAIMED_FREE_SPACE="$<TARGET_FILE:claimed_free_space>")
+  add_dependencies(test_core scan_to_polyhedron plan_path build_map octomap_frames heldout_eval
+    claimed_free_space)
 
   # Fuzz tests of the readers and the pipeline's inputs (bounded: a minute or two); the binary
   # counts its heap (heap_meter.cpp replaces operator new).

@@ -1,12 +1,22 @@
 // Free space a map claims through a scene's surfaces (claimed_free_space): none for a map inside
-// the room the start is in; the part past a wall for one that reaches through it.
+// the room the start is in; the part past a wall for one that reaches through it; the tool's
+// figures and its one-line refusals.
 #include <gtest/gtest.h>
 
+#include <unistd.h>
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <iterator>
 #include <stdexcept>
+#include <string>
 
 #include "../common/box_polyhedron.h"
 #include "../common/box_scene.h"
+#include "../common/cli_run.h"
 #include "polyhedral_exploration/core/free_space_geometry.h"
+#include "polyhedral_exploration/core/map_io.h"
 #include "polyhedral_exploration/core/sim/claimed_free_space.h"
 
 namespace pe = polyhedral_exploration;
@@ -55,4 +65,45 @@ TEST(ClaimedFreeSpace, AMapThroughAWallClaimsThePartBeyondIt) {
                                     Eigen::Vector3d(2.0, 2.0, 1.0), 0.1, 0.05),
                std::invalid_argument)
       << "a start on the wall";
+}
+
+TEST(ClaimedFreeSpace, TheToolReportsTheVolumesOrOneLineAndExit1Or2) {
+  const std::string dir = ::testing::TempDir() + "pe_claimed_" + std::to_string(::getpid());
+  std::filesystem::create_directories(dir);
+  const std::string map = dir + "/map.ply", scene = dir + "/rooms.ply", out = dir + "/c.json";
+  pe::saveMap(map, mapOfBox({0.2, 0.2, 0.2}, {3.0, 3.8, 2.3}));
+  {
+    const pe::SceneMesh rooms = twoRooms();
+    std::ofstream ply(scene);
+    ply << "ply\nformat ascii 1.0\nelement vertex " << rooms.vertices.size()
+        << "\nproperty float x\nproperty float y\nproperty float z\nelement face "
+        << rooms.triangles.size() << "\nproperty list uchar int vertex_indices\nend_header\n";
+    for (const auto& v : rooms.vertices) ply << v.x() << " " << v.y() << " " << v.z() << "\n";
+    for (const auto& t : rooms.triangles) ply << "3 " << t[0] << " " << t[1] << " " << t[2] << "\n";
+  }
+  const std::string common = " --bounds \"0 0 0 4 4 2.5\" --voxel 0.1 --ground-plane 0";
+  const pe::testing::CliRun ok =
+      pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + map + " --scene " + scene + common +
+                                                     " --start \"1 2 1\" --output " + out);
+  ASSERT_EQ(ok.status, 0) << ok.output;
+  std::ifstream json(out);
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("\"claimed_through_surfaces_m3\":");
+  ASSERT_NE(at, std::string::npos) << text;
+  EXPECT_NEAR(std::atof(text.c_str() + at + 30), 1.0 * 3.6 * 2.1, 0.3);
+  const pe::testing::CliRun no_map =
+      pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + dir + "/none.ply --scene " + scene +
+                                                     common + " --start \"1 2 1\"");
+  EXPECT_EQ(no_map.status, 1);
+  EXPECT_EQ(pe::testing::lineCount(no_map.output), 1) << no_map.output;
+  const pe::testing::CliRun outside = pe::testing::runCli(
+      PE_CLAIMED_FREE_SPACE, "--map " + map + " --scene " + scene + common + " --start \"9 2 1\"");
+  EXPECT_EQ(outside.status, 1);
+  EXPECT_EQ(pe::testing::lineCount(outside.output), 1) << outside.output;
+  EXPECT_EQ(
+      pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + map + " --scene " + scene +
+                                                     " --bounds \"0 0 0 4 4\" --start \"1 2 1\"")
+          .status,
+      2);
+  std::filesystem::remove_all(dir);
 }
