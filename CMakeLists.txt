@@ -10,7 +10,7 @@ add_compile_options(-Wall -Wextra)
 
 find_package(catkin REQUIRED COMPONENTS
   dynamic_reconfigure geometry_msgs message_generation nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
-  tf2_ros visualization_msgs)
+  tf2_msgs tf2_ros visualization_msgs)
 find_package(Eigen3 REQUIRED NO_MODULE)
 find_package(CGAL REQUIRED)
 find_package(PNG REQUIRED)
@@ -28,7 +28,7 @@ catkin_package(
   LIBRARIES ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_octomap ${PROJECT_NAME}_nodelets
   CATKIN_DEPENDS
     dynamic_reconfigure geometry_msgs message_runtime nav_msgs nodelet pluginlib roscpp rosgraph_msgs sensor_msgs std_msgs std_srvs
-    tf2_ros visualization_msgs
+    tf2_msgs tf2_ros visualization_msgs
   DEPENDS CGAL EIGEN3 OCTOMAP PNG
 )
 

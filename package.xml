@@ -30,6 +30,7 @@
   <depend>sensor_msgs</depend>
   <depend>std_msgs</depend>
   <depend>std_srvs</depend>
+  <depend>tf2_msgs</depend>
   <depend>tf2_ros</depend>
   <depend>visualization_msgs</depend>
 
@@ -43,7 +44,6 @@
   <exec_depend>rosbag</exec_depend>
   <exec_depend>rospy</exec_depend>
   <exec_depend>rviz</exec_depend>
-  <exec_depend>tf2_msgs</exec_depend>
 
   <test_depend>depth_image_proc</test_depend>
   <test_depend>python3-pytest</test_depend>

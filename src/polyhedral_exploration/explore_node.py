@@ -25,6 +25,7 @@ from visualization_msgs.msg import Marker, MarkerArray
 from polyhedral_exploration.atomic_output import atomic_open, atomic_path
 from polyhedral_exploration.evaluation import triangle_areas
 from polyhedral_exploration.exploration import ExplorationConfig, Explorer, Observation, Plan
+from polyhedral_exploration.map_message import FRONTIER_FAR, FRONTIER_OCCLUSION, map_faces
 from polyhedral_exploration.msg import LoopReady, PolyhedralMap, RobotStatus, ScanStats
 from polyhedral_exploration.srv import MeasureMap, PlanPath, SaveMap
 
@@ -112,11 +113,8 @@ class FrontierIndex(object):
         self._tree = None
 
     def update(self, msg):
-        vertices = np.array([(p.x, p.y, p.z) for p in msg.vertices], dtype=float).reshape(-1, 3)
-        triangles = np.array(msg.triangles, dtype=np.int64).reshape(-1, 3)
-        types = np.frombuffer(bytes(msg.face_types), dtype=np.uint8)  # uint8[] arrives as bytes
-        frontier = (types >= PolyhedralMap.FRONTIER_FAR) & (types <= PolyhedralMap.FRONTIER_OCCLUSION)
-        corners = vertices[triangles[frontier]] if len(triangles) else np.zeros((0, 3, 3))
+        faces, types = map_faces(msg)
+        corners = faces[(types >= FRONTIER_FAR) & (types <= FRONTIER_OCCLUSION)]
         centroids = corners.mean(axis=1)[triangle_areas(corners) >= self.min_area_m2]
         self._tree = cKDTree(centroids) if len(centroids) else None
         self.stamp = msg.header.stamp
@@ -166,12 +164,14 @@ class ExploreNode(object):
         self._logged_goal = None
         self.seconds = {"tf": 0.0, "map": 0.0, "measure": 0.0, "decide": 0.0, "wait": 0.0}
         self.path_pub = rospy.Publisher("robot/path", Path, queue_size=10)
-        self.ready_pub = rospy.Publisher("explore/ready", LoopReady, queue_size=10)
         self.marker_pub = rospy.Publisher("explore/markers", MarkerArray, queue_size=2, latch=True)
         rospy.Subscriber(p("~stats_topic", "/scan_stats"), ScanStats, self.frames.put,
                          queue_size=100)
         rospy.Subscriber("/map", PolyhedralMap, self.maps.put, queue_size=10)
         rospy.Subscriber("robot/status", RobotStatus, self._on_status, queue_size=10)
+        # Last: a lockstep simulator starts when it sees this publisher, and the frames' stats
+        # must find the subscriber above by then.
+        self.ready_pub = rospy.Publisher("explore/ready", LoopReady, queue_size=10)
 
     def _on_status(self, msg):
         self.collisions = max(self.collisions, msg.collisions)

@@ -10,6 +10,7 @@
 #include <rosgraph_msgs/Clock.h>
 #include <sensor_msgs/CameraInfo.h>
 #include <sensor_msgs/Image.h>
+#include <tf2_msgs/TFMessage.h>
 #include <tf2_ros/static_transform_broadcaster.h>
 #include <tf2_ros/transform_broadcaster.h>
 
@@ -287,9 +288,14 @@ int run(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
   ros::AsyncSpinner spinner(2);
   spinner.start();
 
-  // Until the frames' consumers are there: lockstep with nobody would run away.
+  // Until the frames' consumers are there: lockstep with nobody would run away, and a first frame
+  // that reaches the mapper before its camera info or its transform is lost, which makes the run
+  // depend on the machine. Every lockstep reporter (the mapper, the loop) listens to the robot's
+  // TF; tf_probe shares the broadcaster's /tf publication, to count its subscribers.
+  ros::Publisher tf_probe = nh.advertise<tf2_msgs::TFMessage>("/tf", 100);
   const auto connected = [&] {
-    if (image_pub.getNumSubscribers() == 0) return false;
+    if (image_pub.getNumSubscribers() == 0 || info_pub.getNumSubscribers() == 0) return false;
+    if (tf_probe.getNumSubscribers() < lockstep_subs.size()) return false;
     for (const auto& sub : lockstep_subs) {
       if (sub.getNumPublishers() == 0) return false;
     }
@@ -316,6 +322,12 @@ int run(ros::NodeHandle& nh, ros::NodeHandle& private_nh) {
   info.K = {k.fx, 0.0, k.cx, 0.0, k.fy, k.cy, 0.0, 0.0, 1.0};
   info.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
   info.P = {k.fx, 0.0, k.cx, 0.0, 0.0, k.fy, k.cy, 0.0, 0.0, 0.0, 1.0, 0.0};
+  // The camera info once ahead of the first frame: on their own connections, the first frame's
+  // image could otherwise reach the mapper before its info.
+  info.header.stamp = t0;
+  info.header.frame_id = p.optical_frame;
+  info_pub.publish(info);
+  ros::WallDuration(0.5).sleep();
   int collisions_reported = 0;
   double render_s = 0.0;  // wall seconds spent rendering
   for (uint64_t frame = 0; ros::ok(); ++frame) {
