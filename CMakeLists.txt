@@ -18,7 +18,8 @@ find_package(embree 3 REQUIRED)
 find_package(octomap REQUIRED)
 
 catkin_python_setup()
-add_message_files(FILES LoopReady.msg PolyhedralMap.msg RobotStatus.msg ScanStats.msg)
+add_message_files(FILES LoopReady.msg MapEvaluation.msg PolyhedralMap.msg RobotStatus.msg
+  ScanStats.msg)
 add_service_files(FILES LoadMap.srv MeasureMap.srv PlanPath.srv SaveMap.srv)
 generate_messages(DEPENDENCIES geometry_msgs nav_msgs std_msgs)
 generate_dynamic_reconfigure_options(cfg/Mapper.cfg)
@@ -161,8 +162,8 @@ install(DIRECTORY include/${PROJECT_NAME}/
   DESTINATION ${CATKIN_PACKAGE_INCLUDE_DESTINATION})
 install(FILES nodelet_plugins.xml DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
 install(DIRECTORY config launch DESTINATION ${CATKIN_PACKAGE_SHARE_DESTINATION})
-catkin_install_python(PROGRAMS scripts/evaluate_map scripts/explore scripts/make_scene scripts/play_tum scripts/rviz_screenshot
-  scripts/tum_to_bag
+catkin_install_python(PROGRAMS scripts/evaluate_live scripts/evaluate_map scripts/explore
+  scripts/make_scene scripts/play_tum scripts/rviz_screenshot scripts/tum_to_bag
   DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 
 # ---- tests -------------------------------------------------------------------------------------

@@ -1,8 +1,9 @@
 #!/usr/bin/env python3
 """The exploration benchmark: explore_sim.launch on the built-in scenes (procedural rooms, and
 the real buildings of ../shared/data/scenes), each run measured against what the camera could
-observe from the reachable free space (observable_surface, evaluate_map). Prints JSON and a
-table; writes both to --results (bench/results/exploration_bench.{json,md}).
+observe from the reachable free space (observable_surface, evaluate_map), live during the run
+(evaluate_live: the time and path length to a completion ratio of 0.9) and at its end. Prints
+JSON and a table; writes both to --results (bench/results/exploration_bench.{json,md}).
 
   exploration_bench.py --out DIR [--scenes rooms_2x2 cafe ...] [--results bench/results] [--reuse]
 
@@ -46,20 +47,23 @@ def run_scene(name, out, reuse=False):
     run = os.path.join(out, name)
     os.makedirs(run, exist_ok=True)
     result_path = os.path.join(run, "exploration.json")
+    truth = os.path.join(out, name + "_truth.ply")
+    if not os.path.exists(truth):
+        observable_surface(scene, bounds, start, truth)
     if not (reuse and os.path.exists(result_path)):
         run_explore_sim(os.path.join(run, "launch.log"), scene=scene, start=words(start),
-                        bounds=words(bounds), output=run, time_limit=time_limit)
+                        bounds=words(bounds), output=run, time_limit=time_limit,
+                        evaluate="true", ground_truth=truth)
     if not os.path.exists(result_path):
         return {"scene": name, "status": "failed", "reason": "no exploration.json; see " +
                 os.path.join(run, "launch.log")}
     result = json.load(open(result_path))
-    truth = os.path.join(out, name + "_truth.ply")
-    if not os.path.exists(truth):
-        observable_surface(scene, bounds, start, truth)
     figures = evaluate(read_map_obstacles(os.path.join(run, "map.ply")),
                        *read_ground_truth(truth))
     with open(os.path.join(run, "eval.json"), "w") as stream:
         json.dump(figures, stream, indent=1)
+    live = os.path.join(run, "evaluation.json")
+    reached = json.load(open(live))["reached"]["0.9"] if os.path.exists(live) else None
     return {"scene": name, "status": result["status"], "reason": result["reason"],
             "sim_time_s": result["sim_time_s"], "wall_time_s": round(result["wall_time_s"], 1),
             "path_length_m": round(result["path_length_m"], 1),
@@ -68,23 +72,29 @@ def run_scene(name, out, reuse=False):
             "frame_ms_max": result["frame_ms"]["max"],
             "plan_ms_median": result["plan_ms"]["median"], "plan_ms_max": result["plan_ms"]["max"],
             "completion_ratio": round(figures["completion_ratio"], 3),
+            "sim_time_to_90_s": reached and reached["sim_time_s"],
+            "path_length_to_90_m": reached and round(reached["path_length_m"], 1),
             "accuracy_m": round(figures["accuracy_m"], 4), "map_faces": result["map_faces"],
             "map_bytes": result["map_bytes"]}
 
 
 def table(rows):
     lines = ["| scene | status | sim s | wall s | path m | collisions | completion ratio at 5 cm "
-             "| accuracy cm | frame ms (median, max) | plan ms (median, max) | map faces |",
-             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "| accuracy cm | 90%: sim s, path m | frame ms (median, max) | plan ms (median, max) "
+             "| map faces |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for r in rows:
         if "completion_ratio" not in r:
-            lines.append("| %s | %s | | | | | | | | | |" % (r["scene"], r["status"]))
+            lines.append("| %s | %s | | | | | | | | | | |" % (r["scene"], r["status"]))
             continue
-        lines.append("| %s | %s | %.1f | %.0f | %.1f | %d | %.3f | %.1f | %.0f, %.0f | %.0f, %.0f "
-                     "| %d |" % (r["scene"], r["status"], r["sim_time_s"], r["wall_time_s"],
-                                 r["path_length_m"], r["collisions"], r["completion_ratio"],
-                                 100 * r["accuracy_m"], r["frame_ms_median"], r["frame_ms_max"],
-                                 r["plan_ms_median"], r["plan_ms_max"], r["map_faces"]))
+        to_90 = "%.0f, %.1f" % (r["sim_time_to_90_s"], r["path_length_to_90_m"]) \
+            if r["sim_time_to_90_s"] is not None else "not reached"
+        lines.append("| %s | %s | %.1f | %.0f | %.1f | %d | %.3f | %.1f | %s | %.0f, %.0f "
+                     "| %.0f, %.0f | %d |"
+                     % (r["scene"], r["status"], r["sim_time_s"], r["wall_time_s"],
+                        r["path_length_m"], r["collisions"], r["completion_ratio"],
+                        100 * r["accuracy_m"], to_90, r["frame_ms_median"], r["frame_ms_max"],
+                        r["plan_ms_median"], r["plan_ms_max"], r["map_faces"]))
     return "\n".join(lines)
 
 

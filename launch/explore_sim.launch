@@ -2,7 +2,8 @@
      (kinect.launch driver:=sim), the mapper (the same nodelet that maps real Kinect data) and the
      exploration loop, which ends the launch when it ends (complete, time_limit or stuck).
        roslaunch polyhedral_exploration explore_sim.launch scene:=FILE start:="x y z yaw"
-         bounds:="xmin ymin zmin xmax ymax zmax" output:=DIR time_limit:=S rviz:=true -->
+         bounds:="xmin ymin zmin xmax ymax zmax" output:=DIR time_limit:=S rviz:=true
+         evaluate:=true (the completion ratio against simulated time: evaluation.* in DIR) -->
 <launch>
   <arg name="scene" doc="the scene mesh (PLY, OBJ or STL; metres, z up)"/>
   <arg name="start" default="0 0 1 0" doc="the robot's start: x y z (m) yaw (deg)"/>
@@ -12,6 +13,11 @@
   <arg name="rviz" default="false"/>
   <arg name="seed" default="1" doc="of the simulated Kinect's noise"/>
   <arg name="ground_plane" default="true"/>
+  <arg name="evaluate" default="false"
+       doc="measure the map against the scene while it explores (evaluate_live)"/>
+  <arg name="ground_truth" default=""
+       doc="with evaluate: observable_surface's samples of the scene; empty: made at the start"/>
+  <arg name="evaluate_period" default="10" doc="simulated seconds between measurements"/>
 
   <include file="$(find polyhedral_exploration)/launch/kinect.launch">
     <arg name="driver" value="sim"/>
@@ -28,6 +34,16 @@
         required="true">
     <param name="bounds" value="$(arg bounds)"/>
     <param name="time_limit_s" value="$(arg time_limit)"/>
+    <param name="output" value="$(arg output)"/>
+  </node>
+
+  <node if="$(arg evaluate)" pkg="polyhedral_exploration" type="evaluate_live"
+        name="evaluate_live" output="screen" required="true">
+    <param name="scene" value="$(arg scene)"/>
+    <param name="start" value="$(arg start)"/>
+    <param name="bounds" value="$(arg bounds)"/>
+    <param name="ground_truth" value="$(arg ground_truth)"/>
+    <param name="period_s" value="$(arg evaluate_period)"/>
     <param name="output" value="$(arg output)"/>
   </node>
 

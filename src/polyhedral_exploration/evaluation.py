@@ -292,6 +292,20 @@ def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=
     return result
 
 
+def completion_ratio(map_triangles, observable, threshold=0.05, map_per_m2=10000.0, seed=1,
+                     map_points=None):
+    """evaluate()'s completion ratio alone, with the same samples: the queries stop at
+    `threshold`, which makes it a few times cheaper (the live evaluation beside an exploration)."""
+    if len(observable) == 0:
+        raise ValueError("the ground truth has no observable sample")
+    samples = np.asarray(map_points, dtype=float).reshape(-1, 3) if map_points is not None \
+        else sample_triangles(map_triangles, map_per_m2, seed)
+    if len(samples) == 0:
+        return 0.0
+    to_map, _ = _tree(samples).query(observable, distance_upper_bound=threshold)
+    return float(np.mean(np.isfinite(to_map)))
+
+
 # What an evaluation shows of each ground-truth sample (evaluate_map --publish).
 COVERED, MISSED, UNOBSERVABLE = 0, 1, 2
 

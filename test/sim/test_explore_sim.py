@@ -1,16 +1,18 @@
 """pytest: explore_sim.launch as a user starts it (its own ROS master on a free port): a small
-procedural room explored to `complete`, its collisions reported, most of its walls observed, and the
+procedural room explored to `complete`, its collisions reported, most of its walls observed, the
+completion ratio measured live beside it (evaluate:=true) ending at the saved map's, and the
 launch's bad inputs (a missing scene, a start in an obstacle, bounds without the start) ended in
 one clear line each."""
 import json
 import re
 import subprocess
+from concurrent.futures import ThreadPoolExecutor
 
 import numpy as np
 import pytest
 
 from polyhedral_exploration.evaluation import evaluate, read_ground_truth, read_map_obstacles
-from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
+from polyhedral_exploration.explore_launch import run_explore_sim, words
 from polyhedral_exploration.scene_generator import make_scene, write_scene
 
 
@@ -34,7 +36,7 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     scene, start, bounds = room
     out = tmp_path / "run"
     text = roslaunch(tmp_path, 900, scene=scene, start=words(start), bounds=words(bounds),
-                    output=str(out), time_limit=300)
+                    output=str(out), time_limit=300, evaluate="true")
     assert (out / "exploration.json").exists(), text[-3000:]
     result = json.loads((out / "exploration.json").read_text())
     assert result["status"] == "complete", result["reason"]
@@ -50,9 +52,17 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     trajectory = np.loadtxt(str(out / "trajectory.txt"))
     assert trajectory.shape[1] == 8 and len(trajectory) == result["frames"]
 
-    truth = str(tmp_path / "truth.ply")
-    observable_surface(scene, bounds, start, truth, density=1000)
-    observable, samples = read_ground_truth(truth)
+    # evaluate_live made the ground truth (observable from the reachable free space) and
+    # measured the maps as they came: its last row is the map the run saved.
+    observable, samples = read_ground_truth(str(out / "ground_truth.ply"))
+    rows = [json.loads(line) for line in (out / "evaluation.jsonl").read_text().splitlines()]
+    times = [r["sim_time_s"] for r in rows]
+    assert len(rows) >= 3 and times == sorted(times) and times[-1] <= result["sim_time_s"] + 1
+    assert [r["path_length_m"] for r in rows] == sorted(r["path_length_m"] for r in rows)
+    assert rows[-1]["path_length_m"] <= result["path_length_m"] + 1e-6
+    live = json.loads((out / "evaluation.json").read_text())
+    assert live["last"] == rows[-1]
+    assert (out / "evaluation.png").stat().st_size > 0
     walls = (observable[:, 2] > 0.1) & (observable[:, 2] < bounds[5] - 0.1)
     walls &= np.min(np.abs(np.stack([observable[:, 0] - bounds[0], observable[:, 0] - bounds[3],
                                      observable[:, 1] - bounds[1], observable[:, 1] - bounds[4]],
@@ -60,7 +70,9 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
     triangles = read_map_obstacles(str(out / "map.ply"))
     assert evaluate(triangles, observable[walls], samples)["completion_ratio"] > 0.85, \
         "most of the room's walls observed"
-    assert evaluate(triangles, observable, samples)["completion_ratio"] > 0.8
+    final = evaluate(triangles, observable, samples)["completion_ratio"]
+    assert final > 0.8
+    assert rows[-1]["completion_ratio"] == pytest.approx(final, abs=0.002)
 
     # The run replays offline: its first frames rendered again along trajectory.txt, mapped by
     # build_map.
@@ -74,6 +86,24 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
                     str(tmp_path / "replay.ply"), "--stats", str(tmp_path / "replay.jsonl")],
                    check=True, stdout=subprocess.DEVNULL)
     assert len(read_map_obstacles(str(tmp_path / "replay.ply"))) > 0
+
+
+def test_a_run_repeats_exactly_beside_another(room, tmp_path):
+    """Lockstep on simulated time: two runs at once, on a loaded machine, take the same path."""
+    scene, start, bounds = room
+    runs = [tmp_path / ("run%d" % i) for i in range(2)]
+    with ThreadPoolExecutor(2) as pool:
+        list(pool.map(lambda out: run_explore_sim(str(out) + ".log", 300, scene=scene,
+                                                  start=words(start), bounds=words(bounds),
+                                                  output=str(out), time_limit=8), runs))
+    first, second = [(out / "trajectory.txt").read_text() for out in runs]
+    assert len(first.splitlines()) > 30 and first == second
+    # The measures agree to rounding (the last digit of a volume may differ).
+    progress = [[json.loads(line) for line in (out / "progress.jsonl").read_text().splitlines()]
+                for out in runs]
+    assert len(progress[0]) == len(progress[1]) > 5
+    for a, b in zip(*progress):
+        assert a == pytest.approx(b, rel=1e-9, abs=1e-12)
 
 
 def one_fatal_line(text, pattern):
@@ -92,3 +122,6 @@ def test_bad_launch_arguments_end_the_launch_in_one_line(room, tmp_path):
     outside[0] = start[0] + 0.5
     no_start = roslaunch(tmp_path, 120, scene=scene, start=words(start), bounds=words(outside))
     one_fatal_line(no_start, r"explore: the robot's start .* outside the bounds")
+    no_truth = roslaunch(tmp_path, 120, scene=scene, start=words(start), bounds=words(bounds),
+                         evaluate="true", ground_truth=str(tmp_path / "none_truth.ply"))
+    one_fatal_line(no_truth, r"evaluate_live: .*none_truth\.ply")

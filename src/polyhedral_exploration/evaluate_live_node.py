@@ -1,0 +1,159 @@
+"""evaluate_live as a ROS node: the mapper's map (the latched `map` topic) measured against a
+scene's ground truth while an exploration runs (live_evaluation.py's backlog and timeline).
+
+The ground truth is ~ground_truth (the samples PLY observable_surface writes) or, without it,
+made at the start from ~scene, ~bounds and ~start: observable from the free space reachable from
+the start, as the exploration benchmark measures a run. Each measurement is published on
+`evaluation/completion` (MapEvaluation, stamped with the map's simulated time). With ~output, the
+rows go to evaluation.jsonl as they come, and at the end evaluation.json (the last row, the time
+and path length to 50% and 90%) and evaluation.png (the ratio against simulated time and path
+length).
+"""
+import json
+import os
+import tempfile
+import threading
+import time
+
+import numpy as np
+import rospy
+
+from polyhedral_exploration.atomic_output import atomic_open
+from polyhedral_exploration.evaluation import PlyError, read_ground_truth
+from polyhedral_exploration.explore_launch import observable_surface
+from polyhedral_exploration.live_evaluation import MapBacklog, Timeline, plot_timeline
+from polyhedral_exploration.map_message import OBSTACLE, map_faces
+from polyhedral_exploration.msg import MapEvaluation, PolyhedralMap, RobotStatus
+
+
+class EvaluateError(RuntimeError):
+    pass
+
+
+def numbers(value, count, name):
+    """A parameter of `count` numbers, given as "a b c" or a list."""
+    words = value.split() if isinstance(value, str) else list(value)
+    try:
+        values = [float(v) for v in words]
+    except (TypeError, ValueError):
+        values = []
+    if len(values) < count or not all(np.isfinite(values)):
+        raise EvaluateError("~%s must hold %d numbers, not %r" % (name, count, value))
+    return values[:count]
+
+
+class EvaluateLiveNode(object):
+    def __init__(self):
+        p = rospy.get_param
+        self.output = p("~output", "")
+        self.frame = p("~world_frame", "world")
+        try:
+            self.backlog = MapBacklog(float(p("~period_s", 10.0)))
+        except ValueError as error:
+            raise EvaluateError(str(error)) from None
+        self.threshold = float(p("~threshold", 0.05))
+        self.lock = threading.Lock()
+        self.status = []  # (time_s, path_length_m) until the timeline exists
+        self.timeline = None
+        self.publisher = rospy.Publisher("evaluation/completion", MapEvaluation, queue_size=10,
+                                         latch=True)
+        # Maps are kept from the start, while the ground truth is made.
+        rospy.Subscriber("map", PolyhedralMap, self._on_map, queue_size=2)
+        rospy.Subscriber("robot/status", RobotStatus, self._on_status, queue_size=50)
+        observable = self._ground_truth(p)
+        try:
+            timeline = Timeline(observable, self.threshold)
+        except ValueError as error:
+            raise EvaluateError(str(error)) from None
+        with self.lock:
+            for row in self.status:
+                timeline.robot_status(*row)
+            self.timeline = timeline
+
+    def _ground_truth(self, p):
+        path = p("~ground_truth", "")
+        if not path:
+            scene = p("~scene", "")
+            if not scene:
+                raise EvaluateError("give ~ground_truth or ~scene (with ~bounds and ~start)")
+            bounds = numbers(p("~bounds", ""), 6, "bounds")
+            start = numbers(p("~start", ""), 3, "start")
+            folder = self.output or tempfile.mkdtemp(prefix="evaluate_live_")
+            os.makedirs(folder, exist_ok=True)
+            path = os.path.join(folder, "ground_truth.ply")
+            began = time.time()
+            done = observable_surface(scene, bounds, start, path, check=False)
+            if done.returncode != 0:
+                lines = done.stderr.strip().splitlines()
+                raise EvaluateError(lines[-1] if lines else "observable_surface failed on " + scene)
+            rospy.loginfo("evaluate_live: the ground truth of %s in %.0f s (wall)", scene,
+                          time.time() - began)
+        try:
+            observable, _ = read_ground_truth(path)
+        except (OSError, PlyError, ValueError) as error:
+            raise EvaluateError("%s: %s" % (path, error)) from None
+        return observable
+
+    def _on_map(self, msg):
+        try:
+            faces, types = map_faces(msg)
+        except ValueError as error:
+            rospy.logerr("evaluate_live: %s; skipped", error)
+            return
+        with self.lock:
+            self.backlog.offer(msg.header.stamp.to_sec(), faces[types == OBSTACLE])
+
+    def _on_status(self, msg):
+        with self.lock:
+            if self.timeline is None:
+                self.status.append((msg.header.stamp.to_sec(), msg.path_length_m))
+            else:
+                self.timeline.robot_status(msg.header.stamp.to_sec(), msg.path_length_m)
+
+    def run(self):
+        """Measures the kept maps until shut down, then the newest map, and writes the outputs."""
+        while not rospy.is_shutdown():
+            with self.lock:
+                item = self.backlog.pop()
+            if item is None:
+                time.sleep(0.05)
+            elif item[0] > self.timeline.measured_s():
+                self._measure(*item)
+        with self.lock:
+            last = self.backlog.latest
+        if last is not None and last[0] > self.timeline.measured_s():
+            self._measure(*last)
+        self._finish()
+
+    def _measure(self, time_s, triangles):
+        row = self.timeline.measure(time_s, triangles)
+        msg = MapEvaluation(completion_ratio=row["completion_ratio"], threshold_m=self.threshold,
+                            ground_truth_samples=len(self.timeline.observable),
+                            obstacle_area_m2=row["obstacle_area_m2"],
+                            path_length_m=row["path_length_m"])
+        msg.header.stamp = rospy.Time.from_sec(time_s)
+        msg.header.frame_id = self.frame
+        if not rospy.is_shutdown():
+            self.publisher.publish(msg)
+        if self.output:
+            with atomic_open(os.path.join(self.output, "evaluation.jsonl")) as stream:
+                for r in self.timeline.rows:
+                    stream.write(json.dumps(r) + "\n")
+
+    def _finish(self):
+        summary = self.timeline.summary()
+        last = summary["last"]
+        if last is None:
+            print("evaluate_live: no map was measured", flush=True)
+            return
+        print("evaluate_live: completion ratio %.3f at %.0f simulated s (%d measurements); 90%% %s"
+              % (last["completion_ratio"], last["sim_time_s"], summary["measurements"],
+                 "at %.0f s, %.1f m" % (summary["reached"]["0.9"]["sim_time_s"],
+                                        summary["reached"]["0.9"]["path_length_m"])
+                 if summary["reached"]["0.9"] else "not reached"), flush=True)
+        if self.output:
+            with atomic_open(os.path.join(self.output, "evaluation.json")) as stream:
+                json.dump(summary, stream, indent=1)
+            plot_timeline(self.timeline.rows, os.path.join(self.output, "evaluation.png"),
+                          "completion ratio at %g cm: %.3f after %.0f s"
+                          % (100 * self.threshold, last["completion_ratio"], last["sim_time_s"]))
