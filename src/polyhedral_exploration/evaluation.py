@@ -233,6 +233,33 @@ def read_ground_truth_samples(path):
     return points, v["observable"] > 0
 
 
+# The states of heldout_eval's --points PLY.
+NEAR, CONTRADICTED, NEITHER = 0, 1, 2
+HELDOUT_COLOURS = np.array([[0.1, 0.8, 0.1],   # near the map's surface: green
+                            [0.95, 0.1, 0.1],  # deep in its free space: red
+                            [0.5, 0.5, 0.5]])  # neither: grey
+
+
+def read_heldout_points(path):
+    """The tested points (M, 3) of a heldout_eval --points PLY and their states (M,) (NEAR,
+    CONTRADICTED, NEITHER)."""
+    v = read_ply(path).get("vertex", {})
+    if not all(k in v for k in ("x", "y", "z", "state")):
+        raise PlyError("%s: not heldout_eval points (x y z state)" % path)
+    states = np.asarray(v["state"]).astype(np.uint8)
+    if np.any(states > NEITHER):
+        raise PlyError("%s: a state other than 0 near, 1 contradicted, 2 neither" % path)
+    return np.stack([v["x"], v["y"], v["z"]], axis=1).astype(float), states
+
+
+def heldout_figures(states):
+    """The shares of heldout_eval's summary, from its points' states."""
+    if len(states) == 0:
+        raise ValueError("no held-out point")
+    return {"points": int(len(states)), "near_share": float(np.mean(states == NEAR)),
+            "contradicted_share": float(np.mean(states == CONTRADICTED))}
+
+
 def triangle_areas(triangles):
     """The areas (square metres) of an (N, 3, 3) array of triangles."""
     if len(triangles) == 0:

@@ -8,7 +8,9 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
+#include <cstring>
 #include <iostream>
 #include <memory>
 #include <string>
@@ -33,10 +35,23 @@ namespace {
 
 constexpr const char* kProgram = "heldout_eval";
 
-enum Option { kMap = 3000, kOctomap, kOutput, kEvery, kFirst, kMaxFrames, kStride, kThreshold };
+enum Option {
+  kMap = 3000,
+  kOctomap,
+  kOutput,
+  kPoints,
+  kEvery,
+  kFirst,
+  kMaxFrames,
+  kStride,
+  kThreshold
+};
+
+// A tested point's state in the --points PLY (evaluate_map --heldout reads the same codes).
+enum PointState : uint8_t { kNear = 0, kContradicted = 1, kNeither = 2 };
 
 struct Arguments {
-  std::string folder, map_path, octomap_path, output_path;
+  std::string folder, map_path, octomap_path, output_path, points_path;
   int every = 2;
   int first = 1;
   int max_frames = 0;  // 0: all
@@ -147,6 +162,8 @@ void printHelp() {
          "  --map FILE.ply      a polyhedral map (build_map, save_map)\n"
          "  --octomap FILE.bt   an OctoMap tree (octomap_frames)\n"
          "  --output FILE.json  per frame and summed\n"
+         "  --points FILE.ply   every tested point (float x y z, uchar state: 0 near,\n"
+         "                      1 contradicted, 2 neither), for evaluate_map --heldout\n"
          "  --every N           test every N-th frame (default 2) ...\n"
          "  --first K           ... starting at frame K (default 1)\n"
          "  --max-frames N      test at most N frames (default all)\n"
@@ -162,6 +179,7 @@ Arguments parseArguments(int argc, char** argv) {
   std::vector<option> options = {{"map", required_argument, nullptr, kMap},
                                  {"octomap", required_argument, nullptr, kOctomap},
                                  {"output", required_argument, nullptr, kOutput},
+                                 {"points", required_argument, nullptr, kPoints},
                                  {"every", required_argument, nullptr, kEvery},
                                  {"first", required_argument, nullptr, kFirst},
                                  {"max-frames", required_argument, nullptr, kMaxFrames},
@@ -183,6 +201,9 @@ Arguments parseArguments(int argc, char** argv) {
         return true;
       case kOutput:
         args.output_path = value;
+        return true;
+      case kPoints:
+        args.points_path = value;
         return true;
       case kEvery:
         args.every = atLeast("--every", pe::parseIntOption("--every", value), 1);
@@ -216,6 +237,25 @@ Arguments parseArguments(int argc, char** argv) {
   return args;
 }
 
+// The tested points as a binary PLY: float x y z (metres, world frame) and their state.
+std::string pointsPly(const std::vector<Eigen::Vector3f>& points,
+                      const std::vector<uint8_t>& states) {
+  std::string ply =
+      "ply\nformat binary_little_endian 1.0\ncomment heldout_eval: state 0 near, "
+      "1 contradicted, 2 neither\nelement vertex " +
+      std::to_string(points.size()) +
+      "\nproperty float x\nproperty float y\nproperty float z\n"
+      "property uchar state\nend_header\n";
+  const size_t header = ply.size();
+  ply.resize(header + points.size() * 13);
+  char* out = &ply[header];
+  for (size_t i = 0; i < points.size(); ++i, out += 13) {
+    std::memcpy(out, points[i].data(), 12);  // little-endian floats, as the header says
+    out[12] = static_cast<char>(states[i]);
+  }
+  return ply;
+}
+
 int run(const Arguments& args) {
   const pe::TumSequence sequence = pe::readTumSequence(args.folder);
   std::unique_ptr<HeldOutMap> map;
@@ -233,6 +273,8 @@ int run(const Arguments& args) {
       .key("frames")
       .beginArray();
   long points = 0, near = 0, contradicted = 0;
+  std::vector<Eigen::Vector3f> tested;  // with --points
+  std::vector<uint8_t> states;
   int frames = 0;
   for (const pe::TumFrame* selected :
        pe::selectFrames(sequence, args.first, args.every, args.max_frames)) {
@@ -254,10 +296,17 @@ int run(const Arguments& args) {
         const Eigen::Vector3d p =
             frame.T_world_camera * args.scan.intrinsics.pointAtDepth(u, v, z).cast<double>();
         ++frame_points;
+        PointState state = kNeither;
         if (map->nearSurface(p, args.threshold)) {
           ++frame_near;
+          state = kNear;
         } else if (map->deepInFree(p, args.threshold)) {
           ++frame_contradicted;
+          state = kContradicted;
+        }
+        if (!args.points_path.empty()) {
+          tested.push_back(p.cast<float>());
+          states.push_back(state);
         }
       }
     }
@@ -281,6 +330,8 @@ int run(const Arguments& args) {
       .field("contradicted_share", double(contradicted) / points)
       .endObject();
   if (!args.output_path.empty()) pe::writeFileAtomically(args.output_path, json.str() + "\n");
+  if (!args.points_path.empty())
+    pe::writeFileAtomically(args.points_path, pointsPly(tested, states));
   std::printf(
       "%s: %d held-out frames, %ld points: %.4f within %g m of the surface, %.4f inside "
       "the free space by more than that\n",

@@ -3,12 +3,15 @@
 // a polyhedral map alike; bad input is one line and exit 1, a usage mistake exit 2.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdint>
 #include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 #include "../common/cli_run.h"
 
@@ -36,11 +39,38 @@ double lastNumber(const std::string& path, const std::string& name) {
   return std::atof(json.c_str() + at + name.size() + 3);
 }
 
+// The states of heldout_eval's --points PLY (after its header; 13 bytes a point, the state last).
+std::vector<int> pointStates(const std::string& path) {
+  std::ifstream in(path, std::ios::binary);
+  std::stringstream text;
+  text << in.rdbuf();
+  const std::string ply = text.str();
+  const size_t end = ply.find("end_header\n");
+  const size_t count_at = ply.find("element vertex ");
+  if (end == std::string::npos || count_at == std::string::npos) return {};
+  const long count = std::atol(ply.c_str() + count_at + 15);
+  const size_t body = end + 11;
+  if (ply.size() != body + 13 * static_cast<size_t>(count)) return {};
+  std::vector<int> states;
+  for (long i = 0; i < count; ++i) states.push_back(static_cast<uint8_t>(ply[body + 13 * i + 12]));
+  return states;
+}
+
 // heldout_eval on the frames a map was built from (every second one of the first twelve).
 std::string ownFrames(const std::string& map_switch, const std::string& output) {
   return std::string(PE_TUM_DIR) + " " + map_switch + " --every 2 --first 0 --max-frames 6 " +
          "--stride 8 --output " + output;
 }
+
+// Removes the scratch folder when the tests end.
+class ScratchCleanup : public ::testing::Environment {
+ public:
+  void TearDown() override {
+    std::error_code ignored;
+    fs::remove_all(fs::path(scratch("x")).parent_path(), ignored);
+  }
+};
+const auto* const kCleanup = ::testing::AddGlobalTestEnvironment(new ScratchCleanup);
 
 }  // namespace
 
@@ -65,13 +95,23 @@ TEST(OctomapTools, APolyhedralMapHoldsThePointsOfItsOwnFrames) {
   const pe::testing::CliRun build = pe::testing::runCli(
       PE_BUILD_MAP, std::string(PE_TUM_DIR) + " --every 2 --max-frames 6 --output " + map);
   ASSERT_EQ(build.status, 0) << build.output;
+  const std::string points = scratch("own_map_heldout.ply");
   const pe::testing::CliRun run =
-      pe::testing::runCli(PE_HELDOUT_EVAL, ownFrames("--map " + map, held));
+      pe::testing::runCli(PE_HELDOUT_EVAL, ownFrames("--map " + map, held) + " --points " + points);
   ASSERT_EQ(run.status, 0) << run.output;
   // The scans are reduced to 1,294 faces each: their surface lies within centimetres of the
   // points, not on them (docs/evaluation.md).
   EXPECT_GE(lastNumber(held, "near_share"), 0.9);
   EXPECT_LE(lastNumber(held, "contradicted_share"), 0.1);
+  // --points holds every tested point, its state counted as in the shares.
+  const std::vector<int> states = pointStates(points);
+  ASSERT_EQ(static_cast<double>(states.size()), lastNumber(held, "points"));
+  const auto share = [&](int state) {
+    return static_cast<double>(std::count(states.begin(), states.end(), state)) / states.size();
+  };
+  EXPECT_NEAR(share(0), lastNumber(held, "near_share"), 1e-6);
+  EXPECT_NEAR(share(1), lastNumber(held, "contradicted_share"), 1e-6);
+  EXPECT_EQ(std::count_if(states.begin(), states.end(), [](int s) { return s > 2; }), 0);
 }
 
 TEST(OctomapTools, BadInputIsOneLineAndUsageMistakesExit2) {

@@ -224,3 +224,35 @@ def test_the_cli_culls_a_scene_to_a_trajectorys_views_and_refuses_a_bad_one(tmp_
                          text=True, env=env)
     assert bad.returncode == 1 and bad.stderr.strip().count("\n") == 0, bad.stderr
     assert "trajectory.txt" in bad.stderr
+
+
+def heldout_ply(path, points, states):
+    """heldout_eval's --points PLY, written by hand (binary, 13 bytes a point)."""
+    record = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("state", "u1")])
+    body = np.zeros(len(points), dtype=record)
+    body["x"], body["y"], body["z"] = np.asarray(points, dtype=float).T
+    body["state"] = states
+    header = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\n"
+              "property float y\nproperty float z\nproperty uchar state\nend_header\n"
+              % len(points)).encode()
+    return write(path, header + body.tobytes())
+
+
+def test_the_cli_shows_held_out_points_and_refuses_bad_ones(tmp_path):
+    map_path = ascii_mesh_ply(tmp_path / "map.ply", box_triangles(), [0] * 12)
+    points = heldout_ply(tmp_path / "points.ply", [[0.5, 0.5, 0.0]] * 6 + [[0.5, 0.5, 0.5]] * 3 +
+                         [[2.0, 2.0, 2.0]], [0] * 6 + [1] * 3 + [2])
+    env = dict(os.environ, PYTHONPATH=os.pathsep.join(sys.path))
+    run = subprocess.run([sys.executable, SCRIPT, "--map", map_path, "--heldout", points,
+                          "--output", str(tmp_path / "heldout.json")], capture_output=True,
+                         text=True, env=env)
+    assert run.returncode == 0, run.stderr
+    result = json.load(open(tmp_path / "heldout.json"))
+    assert result["points"] == 10
+    assert result["near_share"] == pytest.approx(0.6)
+    assert result["contradicted_share"] == pytest.approx(0.3)
+    bad = heldout_ply(tmp_path / "bad.ply", [[0, 0, 0]], [7])
+    refused = subprocess.run([sys.executable, SCRIPT, "--map", map_path, "--heldout", bad],
+                             capture_output=True, text=True, env=env)
+    assert refused.returncode == 1 and refused.stderr.strip().count("\n") == 0, refused.stderr
+    assert "bad.ply" in refused.stderr and "state" in refused.stderr

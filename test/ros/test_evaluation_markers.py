@@ -3,7 +3,8 @@
 virtual screen). A 3 x 3 x 2 m room's walls and floor are the ground truth, the floor
 unobservable; the map has three of its walls, 1 cm inside them, and misses the fourth. The
 screenshot shows the covered samples green, the missed wall magenta, the floor grey and the map's
-faces blue; without the publisher, none of them."""
+faces blue; without the publisher, none of them. A held-out test of the same map (heldout_eval's
+points) shows its points green on the walls, red inside the room, grey on the floor."""
 import os
 import shutil
 import subprocess
@@ -64,48 +65,88 @@ def write_map(path):
             f.write("3 %d %d %d 0\n" % (3 * i, 3 * i + 1, 3 * i + 2))
 
 
+def write_heldout(path):
+    """Held-out points: near on the map's walls, contradicted on a square across the room's
+    middle (x = 1.5 m), neither on the floor (heldout_eval's --points PLY)."""
+    near = sample_triangles(room(walls=("x0", "y0", "y1"), floor=False), 2000.0, seed=6)
+    middle = np.array(quad((1.5, 0.5, 0.3), (1.5, 2.5, 0.3), (1.5, 2.5, 1.7), (1.5, 0.5, 1.7)))
+    contradicted = sample_triangles(middle, 4000.0, seed=7)
+    floor = sample_triangles(np.array(quad((0, 0, 0), (SIZE, 0, 0), (SIZE, SIZE, 0),
+                                           (0, SIZE, 0))), 6000.0, seed=8)
+    points = np.concatenate([near, contradicted, floor])
+    states = [0] * len(near) + [1] * len(contradicted) + [2] * len(floor)
+    with open(path, "w") as f:
+        f.write("ply\nformat ascii 1.0\nelement vertex %d\nproperty float x\nproperty float y\n"
+                "property float z\nproperty uchar state\nend_header\n" % len(points))
+        for p, state in zip(points, states):
+            f.write("%.4f %.4f %.4f %d\n" % (p[0], p[1], p[2], state))
+
+
 def colour_counts(png):
     rgb = np.asarray(Image.open(png).convert("RGB"), dtype=np.int32)
     r, g, b = rgb[..., 0], rgb[..., 1], rgb[..., 2]
     return {"green": int(((g > 150) & (r < 100) & (b < 100)).sum()),
+            "red": int(((r > 150) & (g < 80) & (b < 80)).sum()),
             "magenta": int(((r > 150) & (b > 150) & (g < 100)).sum()),
             "grey": int(((np.abs(r - g) < 12) & (np.abs(g - b) < 12) & (r > 100) &
                          (r < 160)).sum()),
             "blue": int(((b > r + 60) & (b > g + 30)).sum())}
 
 
+CONFIG = os.path.join(rospkg.RosPack().get_path("polyhedral_exploration"), "config",
+                      "evaluation.rviz")
+
+
 class EvaluationMarkersTest(unittest.TestCase):
-    def test_an_evaluation_shows_its_colours_in_rviz(self):
+    @classmethod
+    def setUpClass(cls):
         rospy.init_node("test_evaluation_markers")
-        workdir = tempfile.mkdtemp(prefix="pe_evaluation_")
-        publisher = None
-        try:
-            truth, map_path = os.path.join(workdir, "truth.ply"), os.path.join(workdir, "map.ply")
-            write_truth(truth)
-            write_map(map_path)
-            config = os.path.join(rospkg.RosPack().get_path("polyhedral_exploration"), "config",
-                                  "evaluation.rviz")
-            empty = os.path.join(workdir, "empty.png")
-            take_screenshot(config, empty, wait_s=10.0)
-            publisher = subprocess.Popen(
-                ["rosrun", "polyhedral_exploration", "evaluate_map", "--map", map_path,
-                 "--ground-truth", truth, "--publish"], stdout=subprocess.PIPE, text=True)
-            summary = publisher.stdout.readline()
-            self.assertIn("completion ratio", summary)
-            markers = rospy.wait_for_message("/evaluation/markers", MarkerArray, timeout=60.0)
-            self.assertEqual(sorted(m.ns for m in markers.markers),
-                             ["colour_scale", "figures", "ground_truth", "map_error"])
-            shot = os.path.join(workdir, "evaluation.png")
-            take_screenshot(config, shot, wait_s=15.0, log_path=os.path.join(workdir, "rviz.log"))
-            shown, before = colour_counts(shot), colour_counts(empty)
-            for colour in ("green", "magenta", "grey", "blue"):
-                self.assertGreater(shown[colour], 2000, "%s: %s" % (colour, shown))
-                self.assertLess(before[colour], shown[colour] / 20, "%s: %s" % (colour, before))
-        finally:
-            if publisher is not None:
-                publisher.terminate()
-                publisher.wait(10)
-            shutil.rmtree(workdir, ignore_errors=True)
+
+    def setUp(self):
+        self.workdir = tempfile.mkdtemp(prefix="pe_evaluation_")
+        self.publisher = None
+
+    def tearDown(self):
+        if self.publisher is not None:
+            self.publisher.terminate()
+            self.publisher.wait(10)
+        shutil.rmtree(self.workdir, ignore_errors=True)
+
+    def shown(self, arguments, namespaces, colours):
+        """Screenshots before and while evaluate_map publishes; each colour's pixel counts."""
+        empty = os.path.join(self.workdir, "empty.png")
+        take_screenshot(CONFIG, empty, wait_s=10.0)
+        self.publisher = subprocess.Popen(
+            ["rosrun", "polyhedral_exploration", "evaluate_map", "--publish"] + arguments,
+            stdout=subprocess.PIPE, text=True)
+        self.assertIn("evaluate_map: ", self.publisher.stdout.readline())
+        markers = rospy.wait_for_message("/evaluation/markers", MarkerArray, timeout=60.0)
+        self.assertEqual(sorted(m.ns for m in markers.markers), namespaces)
+        shot = os.path.join(self.workdir, "evaluation.png")
+        take_screenshot(CONFIG, shot, wait_s=15.0, log_path=os.path.join(self.workdir, "rviz.log"))
+        shown, before = colour_counts(shot), colour_counts(empty)
+        for colour in colours:
+            self.assertGreater(shown[colour], 2000, "%s: %s" % (colour, shown))
+            self.assertLess(before[colour], shown[colour] / 20, "%s: %s" % (colour, before))
+        self.publisher.terminate()
+        self.publisher.wait(10)
+        self.publisher = None
+
+    def test_an_evaluation_shows_its_colours_in_rviz(self):
+        truth, map_path = (os.path.join(self.workdir, name) for name in ("truth.ply", "map.ply"))
+        write_truth(truth)
+        write_map(map_path)
+        self.shown(["--map", map_path, "--ground-truth", truth],
+                   ["colour_scale", "figures", "ground_truth", "map_error"],
+                   ("green", "magenta", "grey", "blue"))
+
+    def test_held_out_points_show_their_colours_in_rviz(self):
+        points, map_path = (os.path.join(self.workdir, name) for name in ("points.ply", "map.ply"))
+        write_heldout(points)
+        write_map(map_path)
+        self.shown(["--map", map_path, "--heldout", points],
+                   ["colour_scale", "figures", "heldout_points", "map_faces"],
+                   ("green", "red", "grey", "blue"))
 
 
 if __name__ == "__main__":
