@@ -95,7 +95,7 @@ target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_core embree)
 set_target_properties(${PROJECT_NAME}_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- the voxel baseline, ROS-free: depth frames into an OctoMap OcTree ---------------------------
-add_library(${PROJECT_NAME}_octomap src/core/octomap_insertion.cpp)
+add_library(${PROJECT_NAME}_octomap src/core/octomap_insertion.cpp src/core/octomap_tree.cpp)
 target_include_directories(${PROJECT_NAME}_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_octomap PUBLIC ${PROJECT_NAME}_core ${OCTOMAP_LIBRARIES})
 set_target_properties(${PROJECT_NAME}_octomap PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -125,7 +125,8 @@ add_executable(octomap_frames src/tools/octomap_frames_main.cpp)
 target_link_libraries(octomap_frames ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)
 
 add_executable(claimed_free_space src/tools/claimed_free_space_main.cpp)
-target_link_libraries(claimed_free_space ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim)
+target_link_libraries(claimed_free_space ${PROJECT_NAME}_tools ${PROJECT_NAME}_sim
+  ${PROJECT_NAME}_octomap)
 
 add_executable(heldout_eval src/tools/heldout_eval_main.cpp)
 target_link_libraries(heldout_eval ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)

@@ -5,12 +5,14 @@
 
 #include <cstdio>
 #include <iostream>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "polyhedral_exploration/core/atomic_file.h"
 #include "polyhedral_exploration/core/free_space_geometry.h"
 #include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/octomap_tree.h"
 #include "polyhedral_exploration/core/sim/claimed_free_space.h"
 #include "polyhedral_exploration/core/sim/scene_mesh.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
@@ -22,10 +24,20 @@ namespace {
 
 constexpr const char* kProgram = "claimed_free_space";
 
-enum Option { kMap = 3000, kScene, kBounds, kStart, kVoxel, kMargin, kGroundPlane, kOutput };
+enum Option {
+  kMap = 3000,
+  kOctomap,
+  kScene,
+  kBounds,
+  kStart,
+  kVoxel,
+  kMargin,
+  kGroundPlane,
+  kOutput
+};
 
 struct Arguments {
-  std::string map_path, scene_path, output_path;
+  std::string map_path, octomap_path, scene_path, output_path;
   Eigen::AlignedBox3d bounds;
   Eigen::Vector3d start = Eigen::Vector3d::Zero();
   bool has_bounds = false, has_start = false;
@@ -37,13 +49,15 @@ struct Arguments {
 void printHelp() {
   std::cout
       << "Usage: " << kProgram
-      << " --map map.ply --scene S.ply --bounds \"xmin ymin zmin xmax ymax zmax\" --start \"x y "
+      << " (--map map.ply | --octomap map.bt) --scene S.ply --bounds \"xmin ymin zmin xmax ymax "
+         "zmax\" --start \"x y "
          "z\"\n       [--output claimed.json] [switches]\n\n"
          "On a grid over the bounds, the voxels whose centre the map holds free; of them, the\n"
          "ones claimed through the scene's surfaces: more than --margin from the scene and not\n"
          "reachable from --start without passing nearer than that to it (behind a wall, inside\n"
          "a solid).\n\n"
          "  --map FILE.ply       a polyhedral map (build_map, save_map, explore)\n"
+         "  --octomap FILE.bt    or an OctoMap tree (octomap_frames): its free voxels\n"
          "  --scene FILE         PLY, OBJ or STL (metres, z up)\n"
          "  --bounds \"6 numbers\" the region tested, metres\n"
          "  --start \"x y z\"      a point of the scene's free space the map was made from\n"
@@ -57,6 +71,7 @@ void printHelp() {
 Arguments parseArguments(int argc, char** argv) {
   Arguments args;
   const std::vector<option> options = {{"map", required_argument, nullptr, kMap},
+                                       {"octomap", required_argument, nullptr, kOctomap},
                                        {"scene", required_argument, nullptr, kScene},
                                        {"bounds", required_argument, nullptr, kBounds},
                                        {"start", required_argument, nullptr, kStart},
@@ -68,6 +83,9 @@ Arguments parseArguments(int argc, char** argv) {
     switch (code) {
       case kMap:
         args.map_path = value;
+        return true;
+      case kOctomap:
+        args.octomap_path = value;
         return true;
       case kScene:
         args.scene_path = value;
@@ -102,20 +120,32 @@ Arguments parseArguments(int argc, char** argv) {
   };
   const int first_operand = pe::parseCommandLine(argc, argv, options, "", printHelp, apply);
   if (first_operand != argc) throw pe::UsageError("no operands are taken");
-  if (args.map_path.empty() || args.scene_path.empty() || !args.has_bounds || !args.has_start)
-    throw pe::UsageError("--map, --scene, --bounds and --start are required");
+  if (args.map_path.empty() == args.octomap_path.empty())
+    throw pe::UsageError("give one of --map and --octomap");
+  if (args.scene_path.empty() || !args.has_bounds || !args.has_start)
+    throw pe::UsageError("--scene, --bounds and --start are required");
   return args;
 }
 
-int run(const Arguments& args) {
+pe::ClaimedFreeSpace measure(const Arguments& args, const pe::SceneMesh& scene) {
+  if (!args.octomap_path.empty()) {
+    const std::unique_ptr<octomap::OcTree> tree = pe::readOcTree(args.octomap_path);
+    return pe::claimedFreeSpace(
+        [&tree](const Eigen::Vector3d& p) { return pe::isFreeVoxel(*tree, p); }, scene, args.bounds,
+        args.start, args.voxel, args.margin);
+  }
   const pe::WorldMap map = pe::loadMap(args.map_path);
+  return pe::claimedFreeSpace(pe::FreeSpaceGeometry(map), scene, args.bounds, args.start,
+                              args.voxel, args.margin);
+}
+
+int run(const Arguments& args) {
   pe::SceneMesh scene = pe::readSceneMesh(args.scene_path);
   if (args.ground_plane) pe::addGroundPlane(&scene);
-  const pe::ClaimedFreeSpace claimed = pe::claimedFreeSpace(
-      pe::FreeSpaceGeometry(map), scene, args.bounds, args.start, args.voxel, args.margin);
+  const pe::ClaimedFreeSpace claimed = measure(args, scene);
   pe::JsonWriter json;
   json.beginObject()
-      .field("map", args.map_path)
+      .field("map", args.map_path.empty() ? args.octomap_path : args.map_path)
       .field("scene", args.scene_path)
       .field("voxel_m", args.voxel)
       .field("margin_m", args.margin)

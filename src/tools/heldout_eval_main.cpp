@@ -23,6 +23,7 @@
 #include "polyhedral_exploration/core/depth_png.h"
 #include "polyhedral_exploration/core/free_space_geometry.h"
 #include "polyhedral_exploration/core/map_io.h"
+#include "polyhedral_exploration/core/octomap_tree.h"
 #include "polyhedral_exploration/core/tum_dataset.h"
 #include "polyhedral_exploration/tools/cli_parse.h"
 #include "polyhedral_exploration/tools/frame_selection.h"
@@ -101,18 +102,14 @@ class PolyhedralMap : public HeldOutMap {
 // free voxels the free space.
 class VoxelMap : public HeldOutMap {
  public:
-  explicit VoxelMap(const std::string& path) : tree_(0.1) {
-    std::streambuf* const log = std::cerr.rdbuf(nullptr);  // liboctomap's debug lines
-    const bool read = tree_.readBinary(path);
-    std::cerr.rdbuf(log);
-    if (!read) throw std::runtime_error(path + ": not an OctoMap binary tree (.bt)");
-    const int depth = static_cast<int>(tree_.getTreeDepth());
-    for (auto it = tree_.begin_leafs(), end = tree_.end_leafs(); it != end; ++it) {
-      if (!tree_.isNodeOccupied(*it)) continue;
+  explicit VoxelMap(const std::string& path) : tree_(pe::readOcTree(path)) {
+    const int depth = static_cast<int>(tree_->getTreeDepth());
+    for (auto it = tree_->begin_leafs(), end = tree_->end_leafs(); it != end; ++it) {
+      if (!tree_->isNodeOccupied(*it)) continue;
       const int size = 1 << (depth - static_cast<int>(it.getDepth()));  // finest voxels a side
       const octomap::OcTreeKey corner =
-          tree_.coordToKey(it.getCoordinate() -
-                           octomap::point3d(1, 1, 1) * (0.5 * (size - 1) * tree_.getResolution()));
+          tree_->coordToKey(it.getCoordinate() - octomap::point3d(1, 1, 1) *
+                                                     (0.5 * (size - 1) * tree_->getResolution()));
       for (int i = 0; i < size; ++i) {
         for (int j = 0; j < size; ++j) {
           for (int k = 0; k < size; ++k) {
@@ -124,14 +121,14 @@ class VoxelMap : public HeldOutMap {
   }
   bool nearSurface(const Eigen::Vector3d& p, double threshold) const override {
     octomap::OcTreeKey key;
-    if (!tree_.coordToKeyChecked(p.x(), p.y(), p.z(), key)) return false;
-    const double r = tree_.getResolution();
+    if (!tree_->coordToKeyChecked(p.x(), p.y(), p.z(), key)) return false;
+    const double r = tree_->getResolution();
     const int reach = static_cast<int>(std::ceil(threshold / r)) + 1;
     for (int i = -reach; i <= reach; ++i) {
       for (int j = -reach; j <= reach; ++j) {
         for (int k = -reach; k <= reach; ++k) {
           const octomap::point3d c =
-              tree_.keyToCoord(octomap::OcTreeKey(key[0] + i, key[1] + j, key[2] + k));
+              tree_->keyToCoord(octomap::OcTreeKey(key[0] + i, key[1] + j, key[2] + k));
           if ((Eigen::Vector3d(c.x(), c.y(), c.z()) - p).norm() > threshold) continue;
           if (occupied_.count(pack(key[0] + i, key[1] + j, key[2] + k)) != 0) return true;
         }
@@ -139,14 +136,11 @@ class VoxelMap : public HeldOutMap {
     }
     return false;
   }
-  bool isFree(const Eigen::Vector3d& p) const override {
-    const octomap::OcTreeNode* node = tree_.search(p.x(), p.y(), p.z());
-    return node != nullptr && !tree_.isNodeOccupied(node);
-  }
+  bool isFree(const Eigen::Vector3d& p) const override { return pe::isFreeVoxel(*tree_, p); }
 
  private:
   static uint64_t pack(uint64_t x, uint64_t y, uint64_t z) { return (x << 32) | (y << 16) | z; }
-  octomap::OcTree tree_;
+  std::unique_ptr<octomap::OcTree> tree_;
   std::unordered_set<uint64_t> occupied_;  // finest keys of the occupied voxels
 };
 

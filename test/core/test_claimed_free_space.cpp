@@ -1,7 +1,8 @@
 // Free space a map claims through a scene's surfaces (claimed_free_space): none for a map inside
-// the room the start is in; the part past a wall for one that reaches through it; the tool's
-// figures and its one-line refusals.
+// the room the start is in; the part past a wall for one that reaches through it, a polyhedral map
+// or an OcTree; the tool's figures and its one-line refusals.
 #include <gtest/gtest.h>
+#include <octomap/OcTree.h>
 
 #include <unistd.h>
 
@@ -38,6 +39,14 @@ pe::WorldMap mapOfBox(const Eigen::Vector3d& lo, const Eigen::Vector3d& hi) {
                     Eigen::Isometry3d::Identity());
   EXPECT_TRUE(report.ok) << report.status;
   return map;
+}
+
+// claimed_through_surfaces_m3 of the tool's JSON (-1 without it).
+double claimedIn(const std::string& path) {
+  std::ifstream json(path);
+  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
+  const size_t at = text.find("\"claimed_through_surfaces_m3\":");
+  return at == std::string::npos ? -1.0 : std::atof(text.c_str() + at + 30);
 }
 
 const Eigen::AlignedBox3d kBounds(Eigen::Vector3d(0, 0, 0), Eigen::Vector3d(4, 4, 2.5));
@@ -86,11 +95,7 @@ TEST(ClaimedFreeSpace, TheToolReportsTheVolumesOrOneLineAndExit1Or2) {
       pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + map + " --scene " + scene + common +
                                                      " --start \"1 2 1\" --output " + out);
   ASSERT_EQ(ok.status, 0) << ok.output;
-  std::ifstream json(out);
-  const std::string text((std::istreambuf_iterator<char>(json)), std::istreambuf_iterator<char>());
-  const size_t at = text.find("\"claimed_through_surfaces_m3\":");
-  ASSERT_NE(at, std::string::npos) << text;
-  EXPECT_NEAR(std::atof(text.c_str() + at + 30), 1.0 * 3.6 * 2.1, 0.3);
+  EXPECT_NEAR(claimedIn(out), 1.0 * 3.6 * 2.1, 0.3);
   const pe::testing::CliRun no_map =
       pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + dir + "/none.ply --scene " + scene +
                                                      common + " --start \"1 2 1\"");
@@ -103,6 +108,31 @@ TEST(ClaimedFreeSpace, TheToolReportsTheVolumesOrOneLineAndExit1Or2) {
   EXPECT_EQ(
       pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + map + " --scene " + scene +
                                                      " --bounds \"0 0 0 4 4\" --start \"1 2 1\"")
+          .status,
+      2);
+
+  // An OcTree whose free voxels fill the same box claims the same part through the wall.
+  octomap::OcTree tree(0.1);
+  for (double x = 0.25; x < 3.0; x += 0.1) {
+    for (double y = 0.25; y < 3.8; y += 0.1) {
+      for (double z = 0.25; z < 2.3; z += 0.1) tree.updateNode(x, y, z, false);
+    }
+  }
+  const std::string bt = dir + "/map.bt";
+  ASSERT_TRUE(tree.writeBinary(bt));
+  const pe::testing::CliRun voxels =
+      pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--octomap " + bt + " --scene " + scene + common +
+                                                     " --start \"1 2 1\" --output " + out);
+  ASSERT_EQ(voxels.status, 0) << voxels.output;
+  EXPECT_NEAR(claimedIn(out), 1.0 * 3.6 * 2.1, 0.3);
+  const pe::testing::CliRun not_a_tree =
+      pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--octomap " + scene + " --scene " + scene +
+                                                     common + " --start \"1 2 1\"");
+  EXPECT_EQ(not_a_tree.status, 1);
+  EXPECT_EQ(pe::testing::lineCount(not_a_tree.output), 1) << not_a_tree.output;
+  EXPECT_EQ(
+      pe::testing::runCli(PE_CLAIMED_FREE_SPACE, "--map " + map + " --octomap " + bt + " --scene " +
+                                                     scene + common + " --start \"1 2 1\"")
           .status,
       2);
   std::filesystem::remove_all(dir);

@@ -8,7 +8,7 @@
 
 namespace polyhedral_exploration {
 
-ClaimedFreeSpace claimedFreeSpace(const FreeSpaceGeometry& map, const SceneMesh& scene,
+ClaimedFreeSpace claimedFreeSpace(const FreeSpaceTest& is_free, const SceneMesh& scene,
                                   const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& start,
                                   double voxel_m, double margin_m) {
   ObservabilityConfig reach;
@@ -35,7 +35,7 @@ ClaimedFreeSpace claimedFreeSpace(const FreeSpaceGeometry& map, const SceneMesh&
         ++result.voxels;
         const Eigen::Vector3d centre =
             bounds.min() + voxel_m * Eigen::Vector3d(i + 0.5, j + 0.5, k + 0.5);
-        if (!map.isFree(centre)) continue;
+        if (!is_free(centre)) continue;
         result.free_m3 += volume;
         if (!is_reached[indexOf({i, j, k})] && clearance.distance(centre) >= margin_m) {
           result.claimed_m3 += volume;
@@ -44,6 +44,13 @@ ClaimedFreeSpace claimedFreeSpace(const FreeSpaceGeometry& map, const SceneMesh&
     }
   }
   return result;
+}
+
+ClaimedFreeSpace claimedFreeSpace(const FreeSpaceGeometry& map, const SceneMesh& scene,
+                                  const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& start,
+                                  double voxel_m, double margin_m) {
+  return claimedFreeSpace([&map](const Eigen::Vector3d& p) { return map.isFree(p); }, scene, bounds,
+                          start, voxel_m, margin_m);
 }
 
 }  // namespace polyhedral_exploration

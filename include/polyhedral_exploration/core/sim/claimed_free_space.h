@@ -5,6 +5,8 @@
 // solid, where no sensor in the reachable space could have seen free space.
 #pragma once
 
+#include <functional>
+
 #include <Eigen/Geometry>
 
 #include "polyhedral_exploration/core/free_space_geometry.h"
@@ -18,8 +20,16 @@ struct ClaimedFreeSpace {
   long voxels = 0;          // grid voxels tested
 };
 
+// Whether a map holds a point (world frame, metres) as free space.
+using FreeSpaceTest = std::function<bool(const Eigen::Vector3d&)>;
+
 // Throws std::invalid_argument when the start lies outside the bounds or within `margin_m` of the
 // scene, or the grid would exceed 5e7 voxels.
+ClaimedFreeSpace claimedFreeSpace(const FreeSpaceTest& is_free, const SceneMesh& scene,
+                                  const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& start,
+                                  double voxel_m, double margin_m);
+
+// The same for a polyhedral map: the inside of its blocks is its free space.
 ClaimedFreeSpace claimedFreeSpace(const FreeSpaceGeometry& map, const SceneMesh& scene,
                                   const Eigen::AlignedBox3d& bounds, const Eigen::Vector3d& start,
                                   double voxel_m, double margin_m);
