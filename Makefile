@@ -54,9 +54,11 @@ bench: build
 	@echo "wrote $(OUT)/planner_bench.json"
 
 # The exploration benchmark: simulated exploration of the built-in scenes (long: a real
-# building takes tens of minutes); tables in bench/results/exploration_bench.*.
+# building takes tens of minutes), then its maps measured by an independent evaluator too; tables
+# in bench/results/exploration_bench.* and independent_evaluation.*.
 bench-explore: build
 	@source $(DEVEL)/setup.bash && /usr/bin/python3 bench/exploration_bench.py --out $(OUT)/explore_bench
+	@source $(DEVEL)/setup.bash && bash bench/run_independent_evaluation.sh $(OUT)/explore_bench
 
 # The polyhedral map beside OctoMap at 5 and 2 cm (the shipped frames held out, and a built-in
 # scene's frames against its ground truth); tables in bench/results/map_comparison.*.

@@ -7,7 +7,8 @@ poses and the same missing-data rule, in one run:
   held-out points within 5 cm of the map's surface, and the share inside its free space by more;
 - a built-in scene with exact ground truth: the frames along an exploration's trajectory
   (render_frames), against the surface observable from the reachable free space (evaluate_map):
-  completion ratio at 5 cm and accuracy;
+  completion ratio at 5 cm and accuracy; the free space each claims through the scene's surfaces
+  (claimed_free_space);
 - bytes on disk and in memory, and ms per frame.
 
   map_comparison_bench.py --out DIR [--exploration DIR/room_1x1] [--results bench/results]
@@ -109,20 +110,28 @@ def scene_rows(out, exploration):
             figures = evaluate(None, observable, samples,
                                map_points=read_octomap_obstacles(row["path"]))
         row.update(completion_ratio=figures["completion_ratio"], accuracy_m=figures["accuracy_m"])
+        claimed = os.path.join(out, os.path.basename(row["path"]) + ".claimed.json")
+        tool("claimed_free_space", "--map" if row["map"] == "polyhedral" else "--octomap",
+             row["path"], "--scene", scene, "--bounds", " ".join(map(str, bounds)), "--start",
+             " ".join(map(str, start[:3])), "--output", claimed)
+        c = json.load(open(claimed))
+        row.update(free_m3=c["free_m3"], claimed_m3=c["claimed_through_surfaces_m3"])
     return rows
 
 
 def table(tum, scene):
     lines = ["| frames | map | held-out within 5 cm | held-out contradicted | completion ratio at "
-             "5 cm | accuracy cm | file bytes | memory bytes | memory / OctoMap 5 cm | "
-             "ms a frame |", "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|"]
+             "5 cm | accuracy cm | free m³: in bounds, through surfaces | file bytes | "
+             "memory bytes | memory / OctoMap 5 cm | ms a frame |",
+             "|---|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|"]
     for frames, rows in (("TUM fr1/xyz, held out", tum), ("room_1x1, exploration", scene)):
         ref = {r["map"]: r for r in rows}["octomap 5 cm"]
         for r in rows:
             held = ("%.4f | %.4f" % (r["heldout_near"], r["heldout_contradicted"])
                     if "heldout_near" in r else " | ")
-            truth = ("%.3f | %.1f" % (r["completion_ratio"], 100 * r["accuracy_m"])
-                     if "completion_ratio" in r else " | ")
+            truth = ("%.3f | %.1f | %.2f, %.3f" % (r["completion_ratio"], 100 * r["accuracy_m"],
+                                                   r["free_m3"], r["claimed_m3"])
+                     if "completion_ratio" in r else " | | ")
             # The polyhedral map unions keyframes only: its mean over all frames; a tree inserts
             # every frame alike: its median.
             ms = ("%.0f (mean)" % r["frame_ms_mean"] if r["frame_ms_mean"] is not None
