@@ -57,8 +57,8 @@ def inside(points, bounds):
     return points[np.all((points >= b[:3] - 1e-6) & (points <= b[3:] + 1e-6), axis=1)]
 
 
-def independent(scene_path, map_path, bounds, seed=1):
-    """NICE-SLAM's figures with trimesh's reading and sampling."""
+def independent(scene_path, map_path, bounds, per_m2, seed=1):
+    """NICE-SLAM's figures with trimesh's reading and sampling (at least per_m2 samples a m²)."""
     np.random.seed(seed)  # trimesh samples with numpy's global generator
     scene = trimesh.load(scene_path, process=False, force="mesh")
     scene = trimesh.util.concatenate([scene, trimesh.Trimesh(*_mesh(floor(bounds)),
@@ -69,8 +69,8 @@ def independent(scene_path, map_path, bounds, seed=1):
     # The scene's part inside the bounds (its whole mesh sampled, the samples outside dropped,
     # with more drawn so that about SAMPLES stay); all of the map (its walls on the bounds lie
     # half outside them, by the sensor's noise).
-    gt = _sample_inside(scene, bounds)
-    ours = trimesh.sample.sample_surface(rec, max(SAMPLES, int(PER_M2 * rec.area)))[0]
+    gt = _sample_inside(scene, bounds, per_m2)
+    ours = trimesh.sample.sample_surface(rec, max(SAMPLES, int(per_m2 * rec.area)))[0]
     to_gt, _ = cKDTree(gt).query(ours)
     to_rec, _ = cKDTree(ours).query(gt)
     return {"completion_ratio": float(np.mean(to_rec < THRESHOLD_M)),
@@ -82,10 +82,10 @@ def _mesh(triangles):
     return triangles.reshape(-1, 3), np.arange(3 * len(triangles)).reshape(-1, 3)
 
 
-def _sample_inside(mesh, bounds):
+def _sample_inside(mesh, bounds, per_m2):
     first = inside(trimesh.sample.sample_surface(mesh, SAMPLES)[0], bounds)
     share = max(len(first) / SAMPLES, 1e-3)
-    wanted = max(SAMPLES, int(PER_M2 * share * mesh.area))
+    wanted = max(SAMPLES, int(per_m2 * share * mesh.area))
     return inside(trimesh.sample.sample_surface(mesh, int(wanted / share))[0], bounds)
 
 
@@ -107,12 +107,16 @@ def main():
     parser.add_argument("--runs", required=True, help="exploration_bench.py's --out")
     parser.add_argument("--scenes", nargs="+", default=sorted(SCENES), choices=sorted(SCENES))
     parser.add_argument("--results", default=os.path.join(HERE, "results"))
+    parser.add_argument("--per-m2", type=float, default=PER_M2,
+                        help="the independent evaluator's least samples a square metre (default "
+                        "2000; 10000 is evaluation.py's density)")
     args = parser.parse_args()
     rows = []
     for name in args.scenes:
         scene_path, bounds = scene_of(name, args.runs)
         map_path = os.path.join(args.runs, name, "map.ply")
-        a, b = package(scene_path, map_path, bounds), independent(scene_path, map_path, bounds)
+        a = package(scene_path, map_path, bounds)
+        b = independent(scene_path, map_path, bounds, args.per_m2)
         rows.append({"scene": name, "package": a, "independent": b,
                      "ratio_difference": a["completion_ratio"] - b["completion_ratio"],
                      "accuracy_difference_m": a["accuracy_m"] - b["accuracy_m"]})
@@ -128,16 +132,18 @@ def main():
                         1000 * r["accuracy_difference_m"]))
     text = "\n".join(lines)
     print(text)
+    name = "independent_evaluation" if args.per_m2 == PER_M2 else \
+        "independent_evaluation_%g" % args.per_m2
     os.makedirs(args.results, exist_ok=True)
-    with open(os.path.join(args.results, "independent_evaluation.json"), "w") as stream:
+    with open(os.path.join(args.results, name + ".json"), "w") as stream:
         json.dump(rows, stream, indent=1)
-    with open(os.path.join(args.results, "independent_evaluation.md"), "w") as stream:
+    with open(os.path.join(args.results, name + ".md"), "w") as stream:
         stream.write("# evaluate_map beside an independent evaluator\n\n"
                      "`bench/run_independent_evaluation.sh RUNS` (bench/independent_evaluation.py)"
                      ": the exploration benchmark's final maps against each scene's whole surface "
                      "and floor inside the bounds, at 5 cm; the independent evaluator is "
                      "NICE-SLAM's procedure with trimesh 5.1.0 and scipy (200,000 samples a "
-                     "mesh, at least 2,000 a square metre).\n\n" + text + "\n")
+                     "mesh, at least %g a square metre).\n\n" % args.per_m2 + text + "\n")
 
 
 if __name__ == "__main__":
