@@ -46,6 +46,11 @@ class EvaluateLiveNode(object):
     def __init__(self):
         p = rospy.get_param
         self.output = p("~output", "")
+        if self.output:
+            try:
+                os.makedirs(self.output, exist_ok=True)
+            except OSError as error:
+                raise EvaluateError("~output %s: %s" % (self.output, error)) from None
         self.frame = p("~world_frame", "world")
         try:
             self.backlog = MapBacklog(float(p("~period_s", 10.0)))
@@ -79,7 +84,6 @@ class EvaluateLiveNode(object):
             bounds = numbers(p("~bounds", ""), 6, "bounds")
             start = numbers(p("~start", ""), 3, "start")
             folder = self.output or tempfile.mkdtemp(prefix="evaluate_live_")
-            os.makedirs(folder, exist_ok=True)
             path = os.path.join(folder, "ground_truth.ply")
             began = time.time()
             done = observable_surface(scene, bounds, start, path, check=False)

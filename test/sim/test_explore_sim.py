@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 
 from polyhedral_exploration.evaluation import evaluate, read_ground_truth, read_map_obstacles
-from polyhedral_exploration.explore_launch import run_explore_sim, words
+from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
 from polyhedral_exploration.scene_generator import make_scene, write_scene
 
 
@@ -89,13 +89,19 @@ def test_a_small_room_is_explored_to_complete(room, tmp_path):
 
 
 def test_a_run_repeats_exactly_beside_another(room, tmp_path):
-    """Lockstep on simulated time: two runs at once, on a loaded machine, take the same path."""
+    """Lockstep on simulated time: two runs at once, on a loaded machine, take the same path, one
+    of them evaluated live from a given ground truth into an output folder it makes."""
     scene, start, bounds = room
+    truth = str(tmp_path / "truth.ply")
+    observable_surface(scene, bounds, start, truth, density=1000)
     runs = [tmp_path / ("run%d" % i) for i in range(2)]
+    extra = [{}, {"evaluate": "true", "ground_truth": truth}]
     with ThreadPoolExecutor(2) as pool:
-        list(pool.map(lambda out: run_explore_sim(str(out) + ".log", 300, scene=scene,
-                                                  start=words(start), bounds=words(bounds),
-                                                  output=str(out), time_limit=8), runs))
+        list(pool.map(lambda i: run_explore_sim(str(runs[i]) + ".log", 300, scene=scene,
+                                                start=words(start), bounds=words(bounds),
+                                                output=str(runs[i]), time_limit=8, **extra[i]),
+                      range(2)))
+    assert len((runs[1] / "evaluation.jsonl").read_text().splitlines()) >= 1
     first, second = [(out / "trajectory.txt").read_text() for out in runs]
     assert len(first.splitlines()) > 30 and first == second
     # The measures agree to rounding (the last digit of a volume may differ).
