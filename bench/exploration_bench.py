@@ -78,6 +78,15 @@ def run_scene(name, out, reuse=False):
             "map_bytes": result["map_bytes"]}
 
 
+def write_results(folder, name, rows, markdown):
+    """The rows as NAME.json and the markdown as NAME.md in `folder`."""
+    os.makedirs(folder, exist_ok=True)
+    with open(os.path.join(folder, name + ".json"), "w") as stream:
+        json.dump(rows, stream, indent=1)
+    with open(os.path.join(folder, name + ".md"), "w") as stream:
+        stream.write(markdown + "\n")
+
+
 def table(rows):
     lines = ["| scene | status | sim s | wall s | path m | collisions | completion ratio at 5 cm "
              "| accuracy cm | 90%: sim s, path m | frame ms (median, max) | plan ms (median, max) "
@@ -112,13 +121,10 @@ def main():
     print(json.dumps(rows, indent=1))
     text = table(rows)
     print(text)
-    os.makedirs(args.results, exist_ok=True)
-    with open(os.path.join(args.results, "exploration_bench.json"), "w") as stream:
-        json.dump(rows, stream, indent=1)
-    with open(os.path.join(args.results, "exploration_bench.md"), "w") as stream:
-        stream.write("# Exploration benchmark\n\n`make bench-explore` (bench/exploration_bench.py)"
-                     ": explore_sim.launch on each scene, then observable_surface and "
-                     "evaluate_map. Release build.\n\n" + text + "\n")
+    write_results(args.results, "exploration_bench", rows,
+                  "# Exploration benchmark\n\n`make bench-explore` (bench/exploration_bench.py): "
+                  "explore_sim.launch on each scene, then observable_surface and evaluate_map. "
+                  "Release build.\n\n" + text)
     sys.exit(0 if all(r["status"] != "failed" for r in rows) else 1)
 
 

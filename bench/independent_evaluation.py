@@ -27,7 +27,7 @@ from scipy.spatial import cKDTree
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from exploration_bench import SCENES, SHARED_SCENES  # noqa: E402
+from exploration_bench import SCENES, SHARED_SCENES, write_results  # noqa: E402
 
 from polyhedral_exploration.evaluation import evaluate, read_map_obstacles, read_ply, \
     sample_triangles  # noqa: E402
@@ -59,7 +59,6 @@ def inside(points, bounds):
 
 def independent(scene_path, map_path, bounds, per_m2, seed=1):
     """NICE-SLAM's figures with trimesh's reading and sampling (at least per_m2 samples a m²)."""
-    np.random.seed(seed)  # trimesh samples with numpy's global generator
     scene = trimesh.load(scene_path, process=False, force="mesh")
     scene = trimesh.util.concatenate([scene, trimesh.Trimesh(*_mesh(floor(bounds)),
                                                              process=False)])
@@ -69,8 +68,9 @@ def independent(scene_path, map_path, bounds, per_m2, seed=1):
     # The scene's part inside the bounds (its whole mesh sampled, the samples outside dropped,
     # with more drawn so that about SAMPLES stay); all of the map (its walls on the bounds lie
     # half outside them, by the sensor's noise).
-    gt = _sample_inside(scene, bounds, per_m2)
-    ours = trimesh.sample.sample_surface(rec, max(SAMPLES, int(per_m2 * rec.area)))[0]
+    gt = _sample_inside(scene, bounds, per_m2, seed)
+    ours = trimesh.sample.sample_surface(rec, max(SAMPLES, int(per_m2 * rec.area)),
+                                         seed=seed)[0]
     to_gt, _ = cKDTree(gt).query(ours)
     to_rec, _ = cKDTree(ours).query(gt)
     return {"completion_ratio": float(np.mean(to_rec < THRESHOLD_M)),
@@ -82,11 +82,12 @@ def _mesh(triangles):
     return triangles.reshape(-1, 3), np.arange(3 * len(triangles)).reshape(-1, 3)
 
 
-def _sample_inside(mesh, bounds, per_m2):
-    first = inside(trimesh.sample.sample_surface(mesh, SAMPLES)[0], bounds)
+def _sample_inside(mesh, bounds, per_m2, seed):
+    first = inside(trimesh.sample.sample_surface(mesh, SAMPLES, seed=seed)[0], bounds)
     share = max(len(first) / SAMPLES, 1e-3)
     wanted = max(SAMPLES, int(per_m2 * share * mesh.area))
-    return inside(trimesh.sample.sample_surface(mesh, int(wanted / share))[0], bounds)
+    return inside(trimesh.sample.sample_surface(mesh, int(wanted / share), seed=seed + 1)[0],
+                  bounds)
 
 
 def package(scene_path, map_path, bounds):
@@ -134,17 +135,13 @@ def main():
     print(text)
     name = "independent_evaluation" if args.per_m2 == PER_M2 else \
         "independent_evaluation_%g" % args.per_m2
-    os.makedirs(args.results, exist_ok=True)
-    with open(os.path.join(args.results, name + ".json"), "w") as stream:
-        json.dump(rows, stream, indent=1)
-    with open(os.path.join(args.results, name + ".md"), "w") as stream:
-        stream.write("# evaluate_map beside an independent evaluator\n\n"
-                     "`bench/run_independent_evaluation.sh RUNS` (bench/independent_evaluation.py)"
-                     ": the exploration benchmark's final maps against each scene's whole surface "
-                     "and floor inside the bounds, at 5 cm; the independent evaluator is "
-                     "NICE-SLAM's procedure with trimesh 5.1.0 and scipy (200,000 samples a "
-                     "mesh, at least %g a square metre).\n\n" % args.per_m2 + text + "\n")
-
+    write_results(args.results, name, rows,
+                  "# evaluate_map beside an independent evaluator\n\n"
+                  "`bench/run_independent_evaluation.sh RUNS` (bench/independent_evaluation.py): "
+                  "the exploration benchmark's final maps against each scene's whole surface and "
+                  "floor inside the bounds, at 5 cm; the independent evaluator is NICE-SLAM's "
+                  "procedure with trimesh 5.1.0 and scipy (200,000 samples a mesh, at least %g a "
+                  "square metre).\n\n" % args.per_m2 + text)
 
 if __name__ == "__main__":
     main()

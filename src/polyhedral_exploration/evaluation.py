@@ -292,26 +292,33 @@ def _tree(points):
     return cKDTree(points, balanced_tree=False, compact_nodes=False)
 
 
+def map_samples(map_triangles, map_per_m2=10000.0, seed=1, map_points=None):
+    """A map's surface samples (M, 3): its obstacle triangles sampled map_per_m2 (seeded), or
+    map_points themselves (an OcTree's occupied voxel centres)."""
+    if map_points is not None:
+        return np.asarray(map_points, dtype=float).reshape(-1, 3)
+    return sample_triangles(map_triangles, map_per_m2, seed)
+
+
 def evaluate(map_triangles, observable, all_samples, threshold=0.05, map_per_m2=10000.0,
              seed=1, map_points=None):
     """The figures of one map against its ground truth (a dict; distances in metres). The map is
     its obstacle triangles, sampled map_per_m2, or (map_points given, map_triangles None) its
     surface samples themselves, as an OcTree's occupied voxel centres."""
     result = {"threshold_m": threshold, "ground_truth_samples": int(len(observable))}
+    samples = map_samples(map_triangles, map_per_m2, seed, map_points)
     if map_points is None:
-        map_samples = sample_triangles(map_triangles, map_per_m2, seed)
         result["map_obstacle_area_m2"] = float(triangle_areas(map_triangles).sum())
     else:
-        map_samples = np.asarray(map_points, dtype=float).reshape(-1, 3)
-        result["map_surface_points"] = int(len(map_samples))
+        result["map_surface_points"] = int(len(samples))
     if len(observable) == 0:
         raise ValueError("the ground truth has no observable sample")
-    if len(map_samples) == 0:
+    if len(samples) == 0:
         result.update(completion_ratio=0.0, completion_m=math.inf, accuracy_m=math.inf,
                       accuracy_p90_m=math.inf)
         return result
-    to_map, _ = _tree(map_samples).query(observable)
-    to_truth, _ = _tree(all_samples).query(map_samples)
+    to_map, _ = _tree(samples).query(observable)
+    to_truth, _ = _tree(all_samples).query(samples)
     result.update(completion_ratio=float(np.mean(to_map <= threshold)),
                   completion_m=float(np.mean(to_map)),
                   accuracy_m=float(np.mean(to_truth)),
@@ -325,8 +332,7 @@ def completion_ratio(map_triangles, observable, threshold=0.05, map_per_m2=10000
     `threshold`, which makes it a few times cheaper (the live evaluation beside an exploration)."""
     if len(observable) == 0:
         raise ValueError("the ground truth has no observable sample")
-    samples = np.asarray(map_points, dtype=float).reshape(-1, 3) if map_points is not None \
-        else sample_triangles(map_triangles, map_per_m2, seed)
+    samples = map_samples(map_triangles, map_per_m2, seed, map_points)
     if len(samples) == 0:
         return 0.0
     to_map, _ = _tree(samples).query(observable, distance_upper_bound=threshold)
@@ -342,8 +348,7 @@ def sample_states(map_triangles, points, observable, threshold=0.05, map_per_m2=
     """For every ground-truth sample (points (M, 3), observable (M,) bool): COVERED within
     `threshold` of the map's surface, MISSED, or UNOBSERVABLE; and for every map triangle, the
     distance (metres) of its centroid to the nearest ground-truth sample (none for map_points)."""
-    samples = np.asarray(map_points, dtype=float).reshape(-1, 3) if map_points is not None \
-        else sample_triangles(map_triangles, map_per_m2, seed)
+    samples = map_samples(map_triangles, map_per_m2, seed, map_points)
     states = np.full(len(points), UNOBSERVABLE, dtype=np.uint8)
     if len(samples):
         to_map, _ = _tree(samples).query(points[observable], distance_upper_bound=threshold)
