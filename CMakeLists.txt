@@ -95,7 +95,8 @@ target_link_libraries(${PROJECT_NAME}_sim PUBLIC ${PROJECT_NAME}_core embree)
 set_target_properties(${PROJECT_NAME}_sim PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # ---- the voxel baseline, ROS-free: depth frames into an OctoMap OcTree ---------------------------
-add_library(${PROJECT_NAME}_octomap src/core/octomap_insertion.cpp src/core/octomap_tree.cpp)
+add_library(${PROJECT_NAME}_octomap src/core/octomap_insertion.cpp src/core/octomap_tree.cpp
+  src/core/voxel_grid.cpp src/core/voxel_planner.cpp)
 target_include_directories(${PROJECT_NAME}_octomap SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_octomap PUBLIC ${PROJECT_NAME}_core ${OCTOMAP_LIBRARIES})
 set_target_properties(${PROJECT_NAME}_octomap PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -132,12 +133,25 @@ add_executable(heldout_eval src/tools/heldout_eval_main.cpp)
 target_link_libraries(heldout_eval ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap)
 
 # ---- ROS: the mapper nodelet (conversions, parameters, TF, publishing) -------------------------
-add_library(${PROJECT_NAME}_nodelets
-  src/ros/mapper_nodelet.cpp src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp)
-target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
-target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_tools ${catkin_LIBRARIES})
+# What both mappers' ROS sides share: conversions, parameters, a frame's header and pose.
+add_library(${PROJECT_NAME}_ros_common STATIC
+  src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp src/ros/frame_input.cpp)
+target_include_directories(${PROJECT_NAME}_ros_common SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_link_libraries(${PROJECT_NAME}_ros_common PUBLIC ${PROJECT_NAME}_tools ${catkin_LIBRARIES})
+set_target_properties(${PROJECT_NAME}_ros_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
+add_dependencies(${PROJECT_NAME}_ros_common ${PROJECT_NAME}_generate_messages_cpp)
+
+add_library(${PROJECT_NAME}_nodelets src/ros/mapper_nodelet.cpp)
+target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_ros_common)
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp
   ${PROJECT_NAME}_gencfg)
+
+# ---- ROS: the OctoMap baseline's mapper (the same frames and services, Yamauchi's frontiers) ---
+add_executable(octomap_mapper
+  src/ros/octomap_mapper_node.cpp src/ros/octomap_mapper_parameters.cpp)
+target_include_directories(octomap_mapper SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_link_libraries(octomap_mapper ${PROJECT_NAME}_ros_common ${PROJECT_NAME}_octomap)
+add_dependencies(octomap_mapper ${PROJECT_NAME}_generate_messages_cpp)
 
 # ---- ROS: the simulator (a robot with a Kinect in a scene mesh, on simulated time) ------------
 add_executable(simulator src/ros/simulator_node.cpp)
@@ -156,7 +170,7 @@ install(TARGETS ${PROJECT_NAME}_core ${PROJECT_NAME}_nodelets ${PROJECT_NAME}_oc
   ARCHIVE DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   LIBRARY DESTINATION ${CATKIN_PACKAGE_LIB_DESTINATION}
   RUNTIME DESTINATION ${CATKIN_GLOBAL_BIN_DESTINATION})
-install(TARGETS build_map claimed_free_space heldout_eval observable_surface octomap_frames plan_path planner_bench reduction_bench
+install(TARGETS build_map claimed_free_space heldout_eval observable_surface octomap_frames octomap_mapper plan_path planner_bench reduction_bench
   render_frames scan_to_polyhedron simulator
   RUNTIME DESTINATION ${CATKIN_PACKAGE_BIN_DESTINATION})
 install(DIRECTORY include/${PROJECT_NAME}/
@@ -203,6 +217,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_octomap_insertion.cpp
     test/core/test_octomap_tools.cpp
     test/core/test_claimed_free_space.cpp
+    test/core/test_voxel_planner.cpp
   )
   target_link_libraries(test_core ${PROJECT_NAME}_core ${PROJECT_NAME}_sim ${PROJECT_NAME}_octomap
     ${PROJECT_NAME}_tools)

@@ -3,7 +3,8 @@
      exploration loop, which ends the launch when it ends (complete, time_limit or stuck).
        roslaunch polyhedral_exploration explore_sim.launch scene:=FILE start:="x y z yaw"
          bounds:="xmin ymin zmin xmax ymax zmax" output:=DIR time_limit:=S rviz:=true
-         evaluate:=true (the completion ratio against simulated time: evaluation.* in DIR) -->
+         evaluate:=true (the completion ratio against simulated time: evaluation.* in DIR)
+         mapper:=octomap (the voxel baseline: Yamauchi's frontiers on an OctoMap OcTree) -->
 <launch>
   <arg name="scene" doc="the scene mesh (PLY, OBJ or STL; metres, z up)"/>
   <arg name="start" default="0 0 1 0" doc="the robot's start: x y z (m) yaw (deg)"/>
@@ -18,6 +19,9 @@
   <arg name="ground_truth" default=""
        doc="with evaluate: observable_surface's samples of the scene; empty: made at the start"/>
   <arg name="evaluate_period" default="10" doc="simulated seconds between measurements"/>
+  <arg name="mapper" default="polyhedral" doc="polyhedral, or octomap (the voxel baseline)"/>
+  <arg name="resolution" default="0.05" doc="mapper:=octomap: metres, edge of the voxels"/>
+  <arg name="octomap" value="$(eval mapper == 'octomap')"/>
 
   <include file="$(find polyhedral_exploration)/launch/kinect.launch">
     <arg name="driver" value="sim"/>
@@ -26,6 +30,8 @@
     <arg name="seed" value="$(arg seed)"/>
     <arg name="ground_plane" value="$(arg ground_plane)"/>
     <arg name="planner" value="false"/>
+    <arg name="mapper" value="$(arg mapper)"/>
+    <arg name="resolution" value="$(arg resolution)"/>
     <arg name="extra_params" value="$(find polyhedral_exploration)/config/explore.yaml"/>
     <arg name="lockstep_ready" value="[/explore/ready]"/>
   </include>
@@ -35,6 +41,8 @@
     <param name="bounds" value="$(arg bounds)"/>
     <param name="time_limit_s" value="$(arg time_limit)"/>
     <param name="output" value="$(arg output)"/>
+    <param if="$(arg octomap)" name="frontier_goals" value="/frontier_goals"/>
+    <param if="$(arg octomap)" name="map_file" value="map.bt"/>
   </node>
 
   <node if="$(arg evaluate)" pkg="polyhedral_exploration" type="evaluate_live"
@@ -44,6 +52,7 @@
     <param name="bounds" value="$(arg bounds)"/>
     <param name="ground_truth" value="$(arg ground_truth)"/>
     <param name="period_s" value="$(arg evaluate_period)"/>
+    <param if="$(arg octomap)" name="surface_points" value="/octomap_point_cloud_centers"/>
     <param name="output" value="$(arg output)"/>
   </node>
 

@@ -8,6 +8,8 @@
   <arg name="driver" default="none" doc="none, openni2, freenect or sim"/>
   <arg name="rviz" default="false"/>
   <arg name="planner" default="true"/>
+  <arg name="mapper" default="polyhedral" doc="polyhedral, or octomap (the voxel baseline)"/>
+  <arg name="resolution" default="0.05" doc="mapper:=octomap: metres, edge of the voxels"/>
   <arg name="world_frame" default="world"/>
   <arg name="depth_image" default="/camera/depth/image_raw"/>
   <arg name="camera_info" default="/camera/depth/camera_info"/>
@@ -32,11 +34,18 @@
     <rosparam param="lockstep_ready" subst_value="true">$(arg lockstep_ready)</rosparam>
   </node>
 
-  <include file="$(find polyhedral_exploration)/launch/mapper.launch">
+  <include if="$(eval mapper == 'polyhedral')" file="$(find polyhedral_exploration)/launch/mapper.launch">
     <arg name="depth_image" value="$(arg depth_image)"/>
     <arg name="camera_info" value="$(arg camera_info)"/>
     <arg name="planner" value="$(arg planner)"/>
     <arg name="world_frame" value="$(arg world_frame)"/>
+    <arg name="extra_params" value="$(arg extra_params)"/>
+  </include>
+  <include if="$(eval mapper == 'octomap')" file="$(find polyhedral_exploration)/launch/octomap_mapper.launch">
+    <arg name="depth_image" value="$(arg depth_image)"/>
+    <arg name="camera_info" value="$(arg camera_info)"/>
+    <arg name="world_frame" value="$(arg world_frame)"/>
+    <arg name="resolution" value="$(arg resolution)"/>
     <arg name="extra_params" value="$(arg extra_params)"/>
   </include>
 

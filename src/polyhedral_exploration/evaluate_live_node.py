@@ -22,8 +22,9 @@ from polyhedral_exploration.atomic_output import atomic_open
 from polyhedral_exploration.evaluation import PlyError, read_ground_truth
 from polyhedral_exploration.explore_launch import observable_surface
 from polyhedral_exploration.live_evaluation import MapBacklog, Timeline, plot_timeline
-from polyhedral_exploration.map_message import OBSTACLE, map_faces
+from polyhedral_exploration.map_message import OBSTACLE, cloud_points, map_faces
 from polyhedral_exploration.msg import MapEvaluation, PolyhedralMap, RobotStatus
+from sensor_msgs.msg import PointCloud2
 
 
 class EvaluateError(RuntimeError):
@@ -63,7 +64,13 @@ class EvaluateLiveNode(object):
         self.publisher = rospy.Publisher("evaluation/completion", MapEvaluation, queue_size=10,
                                          latch=True)
         # Maps are kept from the start, while the ground truth is made.
-        rospy.Subscriber("map", PolyhedralMap, self._on_map, queue_size=2)
+        # The map's surface: the obstacle faces of a PolyhedralMap, or (~surface_points, the
+        # OctoMap baseline's octomap_point_cloud_centers) a cloud of surface points.
+        points_topic = p("~surface_points", "")
+        if points_topic:
+            rospy.Subscriber(points_topic, PointCloud2, self._on_points, queue_size=2)
+        else:
+            rospy.Subscriber("map", PolyhedralMap, self._on_map, queue_size=2)
         rospy.Subscriber("robot/status", RobotStatus, self._on_status, queue_size=50)
         observable = self._ground_truth(p)
         try:
@@ -107,6 +114,15 @@ class EvaluateLiveNode(object):
         with self.lock:
             self.backlog.offer(msg.header.stamp.to_sec(), faces[types == OBSTACLE])
 
+    def _on_points(self, msg):
+        try:
+            points = cloud_points(msg)
+        except ValueError as error:
+            rospy.logerr("evaluate_live: %s; skipped", error)
+            return
+        with self.lock:
+            self.backlog.offer(msg.header.stamp.to_sec(), points)
+
     def _on_status(self, msg):
         with self.lock:
             if self.timeline is None:
@@ -129,8 +145,8 @@ class EvaluateLiveNode(object):
             self._measure(*last)
         self._finish()
 
-    def _measure(self, time_s, triangles):
-        row = self.timeline.measure(time_s, triangles)
+    def _measure(self, time_s, surface):
+        row = self.timeline.measure(time_s, surface)
         msg = MapEvaluation(completion_ratio=row["completion_ratio"], threshold_m=self.threshold,
                             ground_truth_samples=len(self.timeline.observable),
                             obstacle_area_m2=row["obstacle_area_m2"],

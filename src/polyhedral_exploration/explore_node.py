@@ -19,13 +19,15 @@ import tf2_ros
 from geometry_msgs.msg import Point, PoseStamped
 from nav_msgs.msg import Path
 from scipy.spatial import cKDTree
+from sensor_msgs.msg import PointCloud2
 from std_msgs.msg import ColorRGBA
 from visualization_msgs.msg import Marker, MarkerArray
 
 from polyhedral_exploration.atomic_output import atomic_open, atomic_path
 from polyhedral_exploration.evaluation import triangle_areas
 from polyhedral_exploration.exploration import ExplorationConfig, Explorer, Observation, Plan
-from polyhedral_exploration.map_message import FRONTIER_FAR, FRONTIER_OCCLUSION, map_faces
+from polyhedral_exploration.map_message import (FRONTIER_FAR, FRONTIER_OCCLUSION, cloud_points,
+                                                map_faces)
 from polyhedral_exploration.msg import LoopReady, PolyhedralMap, RobotStatus, ScanStats
 from polyhedral_exploration.srv import MeasureMap, PlanPath, SaveMap
 
@@ -105,7 +107,9 @@ class MapperPlanner(object):
 
 
 class FrontierIndex(object):
-    """The map's goal-sized frontier faces (from the latched map topic), for frontier_near."""
+    """The map's goal-sized frontier faces, for frontier_near: from the latched PolyhedralMap (its
+    frontier faces of at least min_area_m2), or from a cloud of the faces of the goal-sized
+    frontiers (the OctoMap baseline's frontier_goals)."""
 
     def __init__(self, min_area_m2):
         self.min_area_m2 = min_area_m2
@@ -113,9 +117,12 @@ class FrontierIndex(object):
         self._tree = None
 
     def update(self, msg):
-        faces, types = map_faces(msg)
-        corners = faces[(types >= FRONTIER_FAR) & (types <= FRONTIER_OCCLUSION)]
-        centroids = corners.mean(axis=1)[triangle_areas(corners) >= self.min_area_m2]
+        if isinstance(msg, PointCloud2):
+            centroids = cloud_points(msg)
+        else:
+            faces, types = map_faces(msg)
+            corners = faces[(types >= FRONTIER_FAR) & (types <= FRONTIER_OCCLUSION)]
+            centroids = corners.mean(axis=1)[triangle_areas(corners) >= self.min_area_m2]
         self._tree = cKDTree(centroids) if len(centroids) else None
         self.stamp = msg.header.stamp
 
@@ -127,6 +134,7 @@ class ExploreNode(object):
     def __init__(self):
         p = rospy.get_param
         self.output = p("~output", "")
+        self.map_file = p("~map_file", "map.ply")  # the mapper's save_map writes it into output
         self.mapper = p("~mapper", "/mapper")
         self.world_frame = p("~world_frame", "world")
         self.base_frame = p("~base_frame", "base_link")
@@ -167,7 +175,11 @@ class ExploreNode(object):
         self.marker_pub = rospy.Publisher("explore/markers", MarkerArray, queue_size=2, latch=True)
         rospy.Subscriber(p("~stats_topic", "/scan_stats"), ScanStats, self.frames.put,
                          queue_size=100)
-        rospy.Subscriber("/map", PolyhedralMap, self.maps.put, queue_size=10)
+        goals = p("~frontier_goals", "")  # a cloud topic instead of the map's frontier faces
+        if goals:
+            rospy.Subscriber(goals, PointCloud2, self.maps.put, queue_size=10)
+        else:
+            rospy.Subscriber("/map", PolyhedralMap, self.maps.put, queue_size=10)
         rospy.Subscriber("robot/status", RobotStatus, self._on_status, queue_size=10)
         # Last: a lockstep simulator starts when it sees this publisher, and the frames' stats
         # must find the subscriber above by then.
@@ -365,7 +377,7 @@ class ExploreNode(object):
 
     def _write(self, result):
         os.makedirs(self.output, exist_ok=True)
-        answer = self.save_map(os.path.abspath(os.path.join(self.output, "map.ply")))
+        answer = self.save_map(os.path.abspath(os.path.join(self.output, self.map_file)))
         if not answer.success:
             raise ExploreError("save_map: %s" % answer.message)
         with atomic_open(os.path.join(self.output, "trajectory.txt")) as stream:

@@ -7,6 +7,8 @@ the newest map is kept apart to be measured at the end."""
 import bisect
 import math
 
+import numpy as np
+
 from polyhedral_exploration.atomic_output import atomic_path
 from polyhedral_exploration.evaluation import completion_ratio, triangle_areas
 
@@ -84,12 +86,20 @@ class Timeline(object):
         """The simulated time of the last row (-inf before the first)."""
         return self.rows[-1]["sim_time_s"] if self.rows else -math.inf
 
-    def measure(self, time_s, triangles):
-        """A row for the map's obstacle triangles ((N, 3, 3) metres) as of `time_s`."""
-        row = {"sim_time_s": time_s, "path_length_m": self.path_length_at(time_s),
-               "completion_ratio": completion_ratio(triangles, self.observable, self.threshold),
-               "obstacle_area_m2": float(triangle_areas(triangles).sum()),
-               "obstacle_faces": int(len(triangles))}
+    def measure(self, time_s, surface):
+        """A row for the map's surface as of `time_s`: its obstacle triangles ((N, 3, 3) metres),
+        or its surface points ((M, 3): an OcTree's occupied voxel centres, as evaluate_map
+        --octomap measures them)."""
+        row = {"sim_time_s": time_s, "path_length_m": self.path_length_at(time_s)}
+        surface = np.asarray(surface, dtype=float)
+        if surface.ndim == 2:
+            row.update(completion_ratio=completion_ratio(None, self.observable, self.threshold,
+                                                         map_points=surface),
+                       obstacle_area_m2=0.0, surface_points=int(len(surface)))
+        else:
+            row.update(completion_ratio=completion_ratio(surface, self.observable, self.threshold),
+                       obstacle_area_m2=float(triangle_areas(surface).sum()),
+                       obstacle_faces=int(len(surface)))
         self.rows.append(row)
         return row
 

@@ -32,6 +32,7 @@
 #include "polyhedral_exploration/core/mapping_pipeline.h"
 #include "polyhedral_exploration/core/path_planner.h"
 #include "polyhedral_exploration/core/stage_clock.h"
+#include "polyhedral_exploration/ros/frame_input.h"
 #include "polyhedral_exploration/ros/mapper_parameters.h"
 #include "polyhedral_exploration/ros/ros_conversions.h"
 
@@ -171,7 +172,7 @@ class MapperNodelet : public nodelet::Nodelet {
     PinholeIntrinsics intrinsics;
     Eigen::Isometry3d T_world_camera;
     try {
-      checkHeader(msg->header);
+      checkFrameHeader(msg->header);
       depth = depthImageFromMsg(*msg);
       intrinsics = cameraIntrinsics(context, depth.width, depth.height);
       T_world_camera = cameraPose(context, msg->header);
@@ -189,7 +190,7 @@ class MapperNodelet : public nodelet::Nodelet {
     PinholeIntrinsics intrinsics;
     Eigen::Isometry3d T_world_camera;
     try {
-      checkHeader(msg->header);
+      checkFrameHeader(msg->header);
       const OrganizedCloud cloud = organizedCloudFromMsg(*msg);
       intrinsics = cameraIntrinsics(context, cloud.width, cloud.height);
       depth = depthImageFromCloud(cloud, intrinsics);
@@ -201,39 +202,14 @@ class MapperNodelet : public nodelet::Nodelet {
     process(msg->header, depth, intrinsics, T_world_camera, clock);
   }
 
-  static void checkHeader(const std_msgs::Header& header) {
-    if (header.stamp.isZero()) {
-      throw std::invalid_argument(
-          "the frame's stamp is 0 (tf2 would give the latest transform: another frame's pose)");
-    }
-    if (stripLeadingSlash(header.frame_id).empty()) {
-      throw std::invalid_argument("the frame has no frame id");
-    }
-  }
-
   static PinholeIntrinsics cameraIntrinsics(const FrameContext& context, int width, int height) {
     if (!context.camera_info) throw std::invalid_argument("no camera info received yet");
     return intrinsicsFromMsg(*context.camera_info, width, height);
   }
 
-  // world <- the frame's optical frame at its stamp, waiting at most tf_timeout wall seconds: the
-  // transform of a bag's or a driver's frame may arrive just after it. (A wait in ROS time would
-  // never end under a simulator that holds its clock until this frame is reported.) Runs without
-  // the mapper's lock.
+  // world <- the frame's optical frame at its stamp (frame_input.h); without the mapper's lock.
   Eigen::Isometry3d cameraPose(const FrameContext& context, const std_msgs::Header& header) {
-    const std::string frame = stripLeadingSlash(header.frame_id);
-    std::string why;
-    const ros::WallTime deadline = ros::WallTime::now() + ros::WallDuration(context.tf_timeout_s);
-    while (!tf_buffer_->canTransform(context.world_frame, frame, header.stamp, &why)) {
-      if (ros::WallTime::now() >= deadline || !ros::ok()) {
-        throw std::runtime_error("no transform " + context.world_frame + " <- " + frame +
-                                 " at the frame's stamp: " + why);
-      }
-      why.clear();
-      ros::WallDuration(0.002).sleep();
-    }
-    return isometryFromMsg(
-        tf_buffer_->lookupTransform(context.world_frame, frame, header.stamp).transform);
+    return waitForFramePose(*tf_buffer_, context.world_frame, header, context.tf_timeout_s);
   }
 
   void process(const std_msgs::Header& frame_header, const DepthImage& depth,
@@ -344,34 +320,14 @@ class MapperNodelet : public nodelet::Nodelet {
     std::lock_guard<std::mutex> lock(mutex_);
     StageClock clock;
     try {
-      PlanRequest plan;
-      plan.start = pointFromMsg(request.start);
-      plan.has_goal = request.to_goal;
-      if (request.to_goal) plan.goal = pointFromMsg(request.goal);
-      plan.bounds = boundsFromMsg(request.bounds);
-      for (const auto& p : request.blacklist) plan.blacklist.push_back(pointFromMsg(p));
-      plan.frontier_clearance = request.frontier_clearance;
+      const PlanRequest plan = planRequestFromMsg(request);
       if (pipeline_->map().empty()) throw std::invalid_argument("the map is empty");
       if (!planner_) planner_ = std::make_unique<PathPlanner>(pipeline_->map(), params_.planner);
       const PlanResult result = planner_->plan(plan);
       std_msgs::Header header;
       header.stamp = ros::Time::now();
       header.frame_id = params_.world_frame;
-      response.success = true;
-      response.goal_type = result.goal_type;
-      response.message = result.message;
-      response.path = pathToMsg(result.path, header);
-      response.length_m = result.length_m;
-      response.frontier_centroid.x = result.frontier_centroid.x();
-      response.frontier_centroid.y = result.frontier_centroid.y();
-      response.frontier_centroid.z = result.frontier_centroid.z();
-      response.frontier_normal.x = result.frontier_normal.x();
-      response.frontier_normal.y = result.frontier_normal.y();
-      response.frontier_normal.z = result.frontier_normal.z();
-      response.frontier_area_m2 = result.frontier_area_m2;
-      response.frontiers_in_bounds = result.frontiers_in_bounds;
-      response.frontiers_blacklisted = result.frontiers_blacklisted;
-      response.frontiers_unreached = result.frontiers_unreached;
+      fillPlanResponse(result, header, &response);
       path_pub_.publish(response.path);
       path_marker_pub_.publish(pathMarker(result.path, header));
     } catch (const std::exception& error) {

@@ -1,6 +1,7 @@
 #include "polyhedral_exploration/ros/mapper_parameters.h"
 
 #include "polyhedral_exploration/core/value_check.h"
+#include "polyhedral_exploration/ros/parameter_reading.h"
 
 #include "polyhedral_exploration/tools/map_options.h"
 #include "polyhedral_exploration/tools/planner_options.h"
@@ -10,63 +11,39 @@
 #include <stdexcept>
 
 namespace polyhedral_exploration {
-namespace {
-
-// Reads `name` into `value` if it is set, and says whether it was; a set value of the wrong type
-// is an error (not the default silently).
-template <class T>
-bool read(const ros::NodeHandle& nh, const std::string& name, T* value) {
-  if (!nh.hasParam(name)) return false;
-  if (!nh.getParam(name, *value)) {
-    throw std::invalid_argument("parameter ~" + name + " has the wrong type");
-  }
-  return true;
-}
-
-bool readDouble(const ros::NodeHandle& nh, const std::string& name, double* value) {
-  if (!nh.hasParam(name)) return false;
-  int as_int = 0;
-  if (nh.getParam(name, *value)) return true;
-  if (nh.getParam(name, as_int)) {  // "1" in a launch file is an int
-    *value = as_int;
-    return true;
-  }
-  throw std::invalid_argument("parameter ~" + name + " must be a number");
-}
-
-}  // namespace
-
 MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
   MapperParameters p;
   // Scan (thesis -c -o -f -m and the rest); the stop rule and frontier distance default as in
   // build_map.
   ScanOptions scan;
   ScanToPolyhedronConfig& c = scan.config;
-  read(nh, "crop", &c.preparation.crop);
-  read(nh, "connect_origin", &c.connect_origin);
-  read(nh, "method", &c.reduction.method);
-  readDouble(nh, "min_depth", &c.preparation.min_depth);
-  readDouble(nh, "max_depth", &c.preparation.max_depth);
-  read(nh, "fill_holes", &c.preparation.fill_holes);
-  read(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
+  readParameter(nh, "crop", &c.preparation.crop);
+  readParameter(nh, "connect_origin", &c.connect_origin);
+  readParameter(nh, "method", &c.reduction.method);
+  readNumberParameter(nh, "min_depth", &c.preparation.min_depth);
+  readNumberParameter(nh, "max_depth", &c.preparation.max_depth);
+  readParameter(nh, "fill_holes", &c.preparation.fill_holes);
+  readParameter(nh, "bound_enclosed_missing", &c.preparation.bound_enclosed_missing);
   scan.bound_missing_within_given =
-      read(nh, "bound_missing_within", &c.preparation.bound_missing_within);
-  read(nh, "bound_missing_nearest", &c.preparation.bound_missing_nearest);
-  scan.crop_dead_border_given = read(nh, "crop_dead_border", &c.preparation.crop_dead_border);
-  readDouble(nh, "occlusion_angle", &c.typing.occlusion_angle);
-  read(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
-  readDouble(nh, "max_type_change", &c.reduction.max_type_change);
-  readDouble(nh, "type_change_cost", &c.reduction.type_change_cost);
-  scan.pace_type_budget_given = read(nh, "pace_type_budget", &c.reduction.pace_type_budget);
-  scan.flip_edges_given = read(nh, "flip_edges", &c.flipping.flip_edges);
+      readParameter(nh, "bound_missing_within", &c.preparation.bound_missing_within);
+  readParameter(nh, "bound_missing_nearest", &c.preparation.bound_missing_nearest);
+  scan.crop_dead_border_given =
+      readParameter(nh, "crop_dead_border", &c.preparation.crop_dead_border);
+  readNumberParameter(nh, "occlusion_angle", &c.typing.occlusion_angle);
+  readParameter(nh, "occlusion_min_faces", &c.typing.occlusion_min_faces);
+  readNumberParameter(nh, "max_type_change", &c.reduction.max_type_change);
+  readNumberParameter(nh, "type_change_cost", &c.reduction.type_change_cost);
+  scan.pace_type_budget_given =
+      readParameter(nh, "pace_type_budget", &c.reduction.pace_type_budget);
+  scan.flip_edges_given = readParameter(nh, "flip_edges", &c.flipping.flip_edges);
   scan.far_frontier_weight_given =
-      readDouble(nh, "far_frontier_weight", &c.reduction.far_frontier_weight);
-  readDouble(nh, "value_band", &c.reduction.value_band);
-  readDouble(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
+      readNumberParameter(nh, "far_frontier_weight", &c.reduction.far_frontier_weight);
+  readNumberParameter(nh, "value_band", &c.reduction.value_band);
+  readNumberParameter(nh, "flat_block_tolerance", &c.reduction.flat_block_tolerance);
   scan.frontier_distance_given =
-      readDouble(nh, "frontier_distance", &c.preparation.frontier_distance);
-  scan.limit_given = readDouble(nh, "limit", &c.reduction.limit);
-  scan.target_faces_given = read(nh, "target_faces", &c.reduction.target_faces);
+      readNumberParameter(nh, "frontier_distance", &c.preparation.frontier_distance);
+  scan.limit_given = readNumberParameter(nh, "limit", &c.reduction.limit);
+  scan.target_faces_given = readParameter(nh, "target_faces", &c.reduction.target_faces);
   scan.finishForMap();
   p.scan = scan.config;
 
@@ -77,21 +54,21 @@ MapperParameters readMapperParameters(const ros::NodeHandle& nh) {
     return name;
   };
   for (const auto& field : mapNumberFields(&p.map))
-    readDouble(nh, underscored(field.first), field.second);
-  read(nh, "union_retries", &p.map.union_retries);
+    readNumberParameter(nh, underscored(field.first), field.second);
+  readParameter(nh, "union_retries", &p.map.union_retries);
   for (const auto& field : plannerNumberFields(&p.planner))
-    readDouble(nh, underscored(field.first), field.second);
-  read(nh, "shortcut", &p.planner.shortcut);
-  read(nh, "use_tetra_planner", &p.use_tetra_planner);
+    readNumberParameter(nh, underscored(field.first), field.second);
+  readParameter(nh, "shortcut", &p.planner.shortcut);
+  readParameter(nh, "use_tetra_planner", &p.use_tetra_planner);
 
   // ROS side.
-  read(nh, "input", &p.input);
+  readParameter(nh, "input", &p.input);
   if (p.input != "depth" && p.input != "points") {
     throw std::invalid_argument("parameter ~input is '" + p.input + "'; allowed: depth or points");
   }
-  read(nh, "world_frame", &p.world_frame);
-  readDouble(nh, "tf_timeout", &p.tf_timeout_s);
-  read(nh, "load_map", &p.load_map);
+  readParameter(nh, "world_frame", &p.world_frame);
+  readNumberParameter(nh, "tf_timeout", &p.tf_timeout_s);
+  readParameter(nh, "load_map", &p.load_map);
   if (!p.world_frame.empty() && p.world_frame[0] == '/') p.world_frame.erase(0, 1);
   if (p.world_frame.empty()) throw std::invalid_argument("parameter ~world_frame is empty");
   try {

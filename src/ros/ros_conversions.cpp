@@ -328,4 +328,60 @@ visualization_msgs::Marker pathMarker(const std::vector<Eigen::Vector3d>& path,
   return line;
 }
 
+sensor_msgs::PointCloud2 pointsToCloudMsg(const std::vector<Eigen::Vector3f>& points,
+                                          const std_msgs::Header& header) {
+  sensor_msgs::PointCloud2 msg;
+  msg.header = header;
+  msg.height = 1;
+  msg.width = static_cast<uint32_t>(points.size());
+  const char* names[3] = {"x", "y", "z"};
+  for (uint32_t k = 0; k < 3; ++k) {
+    sensor_msgs::PointField field;
+    field.name = names[k];
+    field.offset = 4 * k;
+    field.datatype = sensor_msgs::PointField::FLOAT32;
+    field.count = 1;
+    msg.fields.push_back(field);
+  }
+  msg.is_bigendian = false;
+  msg.point_step = 12;
+  msg.row_step = 12 * msg.width;
+  msg.is_dense = true;
+  msg.data.resize(msg.row_step);
+  for (size_t i = 0; i < points.size(); ++i) {
+    std::memcpy(&msg.data[12 * i], points[i].data(), 12);
+  }
+  return msg;
+}
+
+PlanRequest planRequestFromMsg(const PlanPath::Request& msg) {
+  PlanRequest request;
+  request.start = pointFromMsg(msg.start);
+  request.has_goal = msg.to_goal;
+  if (msg.to_goal) request.goal = pointFromMsg(msg.goal);
+  request.bounds = boundsFromMsg(msg.bounds);
+  for (const auto& p : msg.blacklist) request.blacklist.push_back(pointFromMsg(p));
+  request.frontier_clearance = msg.frontier_clearance;
+  return request;
+}
+
+void fillPlanResponse(const PlanResult& result, const std_msgs::Header& header,
+                      PlanPath::Response* response) {
+  response->success = true;
+  response->goal_type = result.goal_type;
+  response->message = result.message;
+  response->path = pathToMsg(result.path, header);
+  response->length_m = result.length_m;
+  response->frontier_centroid.x = result.frontier_centroid.x();
+  response->frontier_centroid.y = result.frontier_centroid.y();
+  response->frontier_centroid.z = result.frontier_centroid.z();
+  response->frontier_normal.x = result.frontier_normal.x();
+  response->frontier_normal.y = result.frontier_normal.y();
+  response->frontier_normal.z = result.frontier_normal.z();
+  response->frontier_area_m2 = result.frontier_area_m2;
+  response->frontiers_in_bounds = result.frontiers_in_bounds;
+  response->frontiers_blacklisted = result.frontiers_blacklisted;
+  response->frontiers_unreached = result.frontiers_unreached;
+}
+
 }  // namespace polyhedral_exploration

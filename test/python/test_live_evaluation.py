@@ -1,7 +1,8 @@
 """pytest: the live evaluation's parts (ROS-free): the backlog keeps one map a period, thins
 itself and keeps the newest apart; the timeline's rows (ratio, path length at the map's time,
 the first time at 50% and 90%) on a unit box's faces as the ground truth; a map message read
-into faces; and the plot."""
+into faces, and a cloud (the OctoMap baseline's) into points, measured as evaluate_map --octomap
+measures them; and the plot."""
 import math
 from types import SimpleNamespace
 
@@ -10,7 +11,7 @@ import pytest
 
 from polyhedral_exploration.evaluation import completion_ratio, evaluate, sample_triangles
 from polyhedral_exploration.live_evaluation import MapBacklog, Timeline, plot_timeline
-from polyhedral_exploration.map_message import map_faces
+from polyhedral_exploration.map_message import cloud_points, map_faces
 
 from test_evaluation import box_triangles
 
@@ -93,6 +94,40 @@ def test_a_map_message_reads_into_faces_and_a_bad_one_is_refused():
         map_faces(message(vertices, [[0, 1, 7]], [0]))
     faces, types = map_faces(message([], [], []))
     assert faces.shape == (0, 3, 3) and len(types) == 0
+
+
+def cloud(points, point_step=12, padding=b""):
+    data = b"".join(np.asarray(p, dtype="<f4").tobytes() + padding for p in points)
+    fields = [SimpleNamespace(name=n, offset=4 * i, datatype=7, count=1)
+              for i, n in enumerate("xyz")]
+    return SimpleNamespace(fields=fields, is_bigendian=False, point_step=point_step,
+                           width=len(points), height=1, data=data)
+
+
+def test_a_cloud_reads_into_points_and_a_bad_one_is_refused():
+    points = [(0.5, -1.0, 2.25), (3.0, 4.0, 5.0)]
+    assert cloud_points(cloud(points)).tolist() == [list(p) for p in points]
+    # A wider point (an intensity after x y z) reads the same.
+    assert cloud_points(cloud(points, 16, b"\0" * 4)).tolist() == [list(p) for p in points]
+    assert cloud_points(cloud([])).shape == (0, 3)
+    short = cloud(points)
+    short.data = short.data[:-1]
+    with pytest.raises(ValueError, match="2 points in 23 bytes"):
+        cloud_points(short)
+    no_z = cloud(points)
+    no_z.fields = no_z.fields[:2]
+    with pytest.raises(ValueError, match="float32 x, y, z"):
+        cloud_points(no_z)
+
+
+def test_surface_points_are_measured_as_evaluate_measures_them():
+    observable = sample_triangles(box_triangles(), 10000.0, seed=7)
+    points = sample_triangles(box_triangles()[:6], 2000.0, seed=3) + np.array([0.0, 0.0, 0.02])
+    row = Timeline(observable).measure(1.0, points)
+    assert row["surface_points"] == len(points) and row["obstacle_area_m2"] == 0.0
+    assert row["completion_ratio"] == pytest.approx(evaluate(
+        None, observable, observable, map_points=points)["completion_ratio"], abs=1e-6)
+    assert 0.4 < row["completion_ratio"] < 0.7
 
 
 def test_the_plot_is_written(tmp_path):

@@ -1,7 +1,8 @@
 """pytest: explore_sim.launch as a user starts it (its own ROS master on a free port): a small
 procedural room explored to `complete`, its collisions reported, most of its walls observed, the
-completion ratio measured live beside it (evaluate:=true) ending at the saved map's, and the
-launch's bad inputs (a missing scene, a start in an obstacle, bounds without the start) ended in
+completion ratio measured live beside it (evaluate:=true) ending at the saved map's, the OctoMap
+baseline (mapper:=octomap) exploring the same room through the same loop, and the launch's bad
+inputs (a missing scene, a start in an obstacle, bounds without the start) ended in
 one clear line each."""
 import json
 import re
@@ -11,7 +12,8 @@ from concurrent.futures import ThreadPoolExecutor
 import numpy as np
 import pytest
 
-from polyhedral_exploration.evaluation import evaluate, read_ground_truth, read_map_obstacles
+from polyhedral_exploration.evaluation import (evaluate, read_ground_truth, read_map_obstacles,
+                                               read_octomap_obstacles)
 from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
 from polyhedral_exploration.scene_generator import make_scene, write_scene
 
@@ -110,6 +112,29 @@ def test_a_run_repeats_exactly_beside_another(room, tmp_path):
     assert len(progress[0]) == len(progress[1]) > 5
     for a, b in zip(*progress):
         assert a == pytest.approx(b, rel=1e-9, abs=1e-12)
+
+
+def test_the_octomap_baseline_explores_the_room_through_the_same_loop(room, tmp_path):
+    """mapper:=octomap: the same simulator, loop and services; the map saved as a .bt, the live
+    evaluation on its occupied voxels' centres. 10 cm voxels and a time limit keep it short."""
+    scene, start, bounds = room
+    out = tmp_path / "run"
+    text = roslaunch(tmp_path, 600, scene=scene, start=words(start), bounds=words(bounds),
+                     output=str(out), time_limit=60, evaluate="true", mapper="octomap",
+                     resolution=0.1)
+    assert (out / "exploration.json").exists(), text[-3000:]
+    result = json.loads((out / "exploration.json").read_text())
+    assert result["status"] in ("complete", "time_limit"), result["reason"]
+    assert result["collisions"] == 0
+    assert result["frames"] > 100 and result["keyframes"] >= 50  # one keyframe a second
+    assert result["path_length_m"] > 2.0 and result["map_bytes"] > 0
+    observable, samples = read_ground_truth(str(out / "ground_truth.ply"))
+    centres = read_octomap_obstacles(str(out / "map.bt"))
+    final = evaluate(None, observable, samples, map_points=centres)["completion_ratio"]
+    assert final > 0.7
+    rows = [json.loads(line) for line in (out / "evaluation.jsonl").read_text().splitlines()]
+    assert len(rows) >= 3 and rows[-1]["surface_points"] > 0
+    assert rows[-1]["completion_ratio"] <= final + 0.002  # the last map measured, or an earlier
 
 
 def one_fatal_line(text, pattern):

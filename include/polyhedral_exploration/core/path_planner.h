@@ -30,6 +30,7 @@
 
 #include "polyhedral_exploration/core/face_type.h"
 #include "polyhedral_exploration/core/free_space_geometry.h"
+#include "polyhedral_exploration/core/plan_request.h"
 #include "polyhedral_exploration/core/world_map.h"
 
 namespace polyhedral_exploration {
@@ -55,27 +56,6 @@ struct PlannerConfig {
   void validate() const;  // throws std::invalid_argument naming the field
 };
 
-struct PlanRequest {
-  Eigen::Vector3d start = Eigen::Vector3d::Zero();
-  // A point goal instead of the nearest frontier.
-  bool has_goal = false;
-  Eigen::Vector3d goal = Eigen::Vector3d::Zero();
-  // Point goals: A* with the Euclidean distance as heuristic; false: h = 0 (Dijkstra).
-  bool euclidean_heuristic = true;
-  // Frontiers found unreachable before (their centroids).
-  std::vector<Eigen::Vector3d> blacklist;
-  // The exploration bounds (world frame, metres): a frontier face is a goal only when the unknown
-  // just beyond it (kBeyondFrontierM along its normal from its centroid) lies inside. Empty (the
-  // default): no bounds.
-  Eigen::AlignedBox3d bounds;
-  static constexpr double kBeyondFrontierM = 0.1;
-  // Metres to keep from the frontier faces with the unknown below them too (far and occlusion
-  // frontiers facing down; see FreeSpaceGeometry::Faces), besides robot_radius from obstacles: the
-  // unknown there may hold the top of an obstacle the sensor has not seen (for the paths a robot
-  // follows). 0: the thesis's clearance from observed obstacles alone.
-  double frontier_clearance = 0.0;
-};
-
 // Building the planner, once per map (milliseconds).
 struct PlannerBuildTimes {
   double geometry_ms = 0.0;        // AABB trees and inside tests of the map's faces
@@ -83,41 +63,6 @@ struct PlannerBuildTimes {
   double tetrahedralize_ms = 0.0;  // the Delaunay triangulation
   double graph_ms = 0.0;           // nodes and CSR adjacency
   double total() const { return geometry_ms + points_ms + tetrahedralize_ms + graph_ms; }
-};
-
-// Each plan (milliseconds).
-struct PlanTimes {
-  double connect_ms = 0.0;   // joining the start (and a point goal) to the graph
-  double search_ms = 0.0;    // A*, with the edge checks it triggers
-  double shortcut_ms = 0.0;  // line-of-sight shortcutting
-  double total() const { return connect_ms + search_ms + shortcut_ms; }
-};
-
-struct PlanResult {
-  std::string goal_type =
-      "none";           // "frontier", "point" or "none" (nothing reachable: not an error)
-  std::string message;  // why "none"; that the start was moved; empty otherwise
-  std::vector<Eigen::Vector3d> path;      // start first; shortcut if configured
-  std::vector<Eigen::Vector3d> raw_path;  // the graph path, before shortcutting
-  double length_m = 0.0;                  // of `path`
-  double raw_length_m = 0.0;              // of `raw_path` (the search's cost)
-  bool start_moved = false;  // the start was not in free space with clearance: path.front() is the
-                             // nearest node that is
-  // The frontier face reached (goal_type "frontier"): its centroid and unit normal (pointing into
-  // the unknown).
-  Eigen::Vector3d frontier_centroid = Eigen::Vector3d::Zero();
-  Eigen::Vector3d frontier_normal = Eigen::Vector3d::Zero();
-  double frontier_area_m2 = 0.0;
-  FaceType frontier_type = FaceType::kFrontierFar;
-  // The frontier faces that could be goals by size and bounds (min_frontier_area, within
-  // PlanRequest::bounds), and of them those near a blacklisted point and those the search did not
-  // reach (with goal_type "none": unreachable with robot_radius clearance).
-  int frontiers_in_bounds = 0;
-  int frontiers_blacklisted = 0;
-  int frontiers_unreached = 0;
-  int expanded = 0;       // nodes taken off the open list
-  int edges_checked = 0;  // edge segments tested against the map during this plan
-  PlanTimes times;
 };
 
 // A node of the dual graph and its neighbours (for tests and visualisation).

@@ -15,9 +15,11 @@
 #include <visualization_msgs/MarkerArray.h>
 #include <Eigen/Geometry>
 
+#include "polyhedral_exploration/PlanPath.h"
 #include "polyhedral_exploration/PolyhedralMap.h"
 #include "polyhedral_exploration/core/depth_image.h"
 #include "polyhedral_exploration/core/pinhole_intrinsics.h"
+#include "polyhedral_exploration/core/plan_request.h"
 #include "polyhedral_exploration/core/polyhedron.h"
 #include "polyhedral_exploration/core/world_map.h"
 
@@ -63,5 +65,15 @@ visualization_msgs::MarkerArray frontierMarkers(const Polyhedron& surface, doubl
 nav_msgs::Path pathToMsg(const std::vector<Eigen::Vector3d>& path, const std_msgs::Header& header);
 visualization_msgs::Marker pathMarker(const std::vector<Eigen::Vector3d>& path,
                                       const std_msgs::Header& header);
+
+// Points as an unorganized cloud of float32 x, y, z (little-endian, dense).
+sensor_msgs::PointCloud2 pointsToCloudMsg(const std::vector<Eigen::Vector3f>& points,
+                                          const std_msgs::Header& header);
+
+// The ~plan_path service's request as the planners take it (bounds checked by boundsFromMsg),
+// and a planner's result as its answer (success set; plan_ms left to the caller).
+PlanRequest planRequestFromMsg(const PlanPath::Request& msg);
+void fillPlanResponse(const PlanResult& result, const std_msgs::Header& header,
+                      PlanPath::Response* response);
 
 }  // namespace polyhedral_exploration
