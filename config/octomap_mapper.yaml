@@ -6,7 +6,9 @@ prob_hit: 0.7                 # sensor model: octomap_server's defaults
 prob_miss: 0.4
 clamping_min: 0.12
 clamping_max: 0.97
-stride: 1                     # every stride-th pixel in rows and columns is inserted (1: all)
+stride: 2                     # every stride-th pixel in rows and columns is inserted: at 4.5 m
+                              # a Kinect's pixels lie 0.9 cm apart, so every second one still
+                              # hits every 5 cm voxel, at a quarter of the rays' cost
 map_period: 1.0               # seconds of frame stamps between keyframes (planner, published maps)
 cluster_radius: 0.5           # metres: a frontier cluster grows at most this far from its seed
 reach_distance: 1.0           # metres through free voxels from the last voxel with clearance to a

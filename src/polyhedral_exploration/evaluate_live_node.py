@@ -142,6 +142,9 @@ class EvaluateLiveNode(object):
         with self.lock:
             last = self.backlog.latest
         if last is not None and last[0] > self.timeline.measured_s():
+            # The outputs as they stand first: roslaunch kills a node that is still busy 17 s
+            # after the launch ends, and a building's last map can take longer to measure.
+            self._write_summary(self.timeline.summary())
             self._measure(*last)
         self._finish()
 
@@ -171,9 +174,15 @@ class EvaluateLiveNode(object):
                  "at %.0f s, %.1f m" % (summary["reached"]["0.9"]["sim_time_s"],
                                         summary["reached"]["0.9"]["path_length_m"])
                  if summary["reached"]["0.9"] else "not reached"), flush=True)
-        if self.output:
-            with atomic_open(os.path.join(self.output, "evaluation.json")) as stream:
-                json.dump(summary, stream, indent=1)
-            plot_timeline(self.timeline.rows, os.path.join(self.output, "evaluation.png"),
-                          "completion ratio at %g cm: %.3f after %.0f s"
-                          % (100 * self.threshold, last["completion_ratio"], last["sim_time_s"]))
+        self._write_summary(summary)
+
+    def _write_summary(self, summary):
+        """evaluation.json and evaluation.png in ~output (nothing without a row or an output)."""
+        last = summary["last"]
+        if not self.output or last is None:
+            return
+        with atomic_open(os.path.join(self.output, "evaluation.json")) as stream:
+            json.dump(summary, stream, indent=1)
+        plot_timeline(self.timeline.rows, os.path.join(self.output, "evaluation.png"),
+                      "completion ratio at %g cm: %.3f after %.0f s"
+                      % (100 * self.threshold, last["completion_ratio"], last["sim_time_s"]))
