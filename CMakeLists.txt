@@ -136,12 +136,13 @@ target_link_libraries(heldout_eval ${PROJECT_NAME}_tools ${PROJECT_NAME}_octomap
 # What both mappers' ROS sides share: conversions, parameters, a frame's header and pose.
 add_library(${PROJECT_NAME}_ros_common STATIC
   src/ros/mapper_parameters.cpp src/ros/ros_conversions.cpp src/ros/frame_input.cpp)
-target_include_directories(${PROJECT_NAME}_ros_common SYSTEM PUBLIC ${catkin_INCLUDE_DIRS})
+target_include_directories(${PROJECT_NAME}_ros_common SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_ros_common PUBLIC ${PROJECT_NAME}_tools ${catkin_LIBRARIES})
 set_target_properties(${PROJECT_NAME}_ros_common PROPERTIES POSITION_INDEPENDENT_CODE ON)
 add_dependencies(${PROJECT_NAME}_ros_common ${PROJECT_NAME}_generate_messages_cpp)
 
 add_library(${PROJECT_NAME}_nodelets src/ros/mapper_nodelet.cpp)
+target_include_directories(${PROJECT_NAME}_nodelets SYSTEM PRIVATE ${catkin_INCLUDE_DIRS})
 target_link_libraries(${PROJECT_NAME}_nodelets PUBLIC ${PROJECT_NAME}_ros_common)
 add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp
   ${PROJECT_NAME}_gencfg)
@@ -149,7 +150,7 @@ add_dependencies(${PROJECT_NAME}_nodelets ${PROJECT_NAME}_generate_messages_cpp
 # ---- ROS: the OctoMap baseline's mapper (the same frames and services, Yamauchi's frontiers) ---
 add_executable(octomap_mapper
   src/ros/octomap_mapper_node.cpp src/ros/octomap_mapper_parameters.cpp)
-target_include_directories(octomap_mapper SYSTEM PRIVATE ${OCTOMAP_INCLUDE_DIRS})
+target_include_directories(octomap_mapper SYSTEM PRIVATE ${catkin_INCLUDE_DIRS} ${OCTOMAP_INCLUDE_DIRS})
 target_link_libraries(octomap_mapper ${PROJECT_NAME}_ros_common ${PROJECT_NAME}_octomap)
 add_dependencies(octomap_mapper ${PROJECT_NAME}_generate_messages_cpp)
 
@@ -266,13 +267,15 @@ if(CATKIN_ENABLE_TESTING)
   catkin_run_tests_target(pytest python pytest-python.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/python --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-python.xml"
     DEPENDENCIES ${PROJECT_NAME}_generate_messages_py)
-  # pytest: explore_sim.launch run as a user runs it (its own master): a small room explored, and
-  # its bad arguments.
+  # pytest: explore_sim.launch run as a user runs it (its own master): a small room explored by
+  # each mapper, and its bad arguments.
   catkin_run_tests_target(pytest sim pytest-sim.xml
     COMMAND "/usr/bin/python3 -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/test/sim --junitxml=${CATKIN_TEST_RESULTS_DIR}/${PROJECT_NAME}/pytest-sim.xml"
     DEPENDENCIES ${PROJECT_NAME}_generate_messages_py ${PROJECT_NAME}_nodelets simulator
+      octomap_mapper
       observable_surface)
   roslaunch_add_file_check(launch/mapper.launch)
+  roslaunch_add_file_check(launch/octomap_mapper.launch)
   roslaunch_add_file_check(launch/kinect.launch)
   roslaunch_add_file_check(launch/tum_bag.launch bag:=none.bag)
   roslaunch_add_file_check(launch/explore_sim.launch scene:=none.ply bounds:=none)

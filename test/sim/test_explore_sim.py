@@ -130,11 +130,15 @@ def test_the_octomap_baseline_explores_the_room_through_the_same_loop(room, tmp_
     assert result["path_length_m"] > 2.0 and result["map_bytes"] > 0
     observable, samples = read_ground_truth(str(out / "ground_truth.ply"))
     centres = read_octomap_obstacles(str(out / "map.bt"))
+    # 10 cm voxels' centres lie up to 8.7 cm from the surface they hold: about half of it is
+    # within 5 cm of one (0.52 in a run of 60 s).
     final = evaluate(None, observable, samples, map_points=centres)["completion_ratio"]
-    assert final > 0.7
+    assert final > 0.4
     rows = [json.loads(line) for line in (out / "evaluation.jsonl").read_text().splitlines()]
-    assert len(rows) >= 3 and rows[-1]["surface_points"] > 0
-    assert rows[-1]["completion_ratio"] <= final + 0.002  # the last map measured, or an earlier
+    assert len(rows) >= 3 and rows[-1]["surface_points"] > rows[0]["surface_points"]
+    assert rows[0]["completion_ratio"] < rows[-1]["completion_ratio"]
+    # The last map measured is the last keyframe's, at most a second before the saved tree.
+    assert rows[-1]["completion_ratio"] == pytest.approx(final, abs=0.02)
 
 
 def one_fatal_line(text, pattern):
