@@ -12,7 +12,9 @@
 #include <stdexcept>
 #include <string>
 
+#include "polyhedral_exploration/core/octomap_insertion.h"
 #include "polyhedral_exploration/core/path_planner.h"
+#include "polyhedral_exploration/core/voxel_planner.h"
 #include "polyhedral_exploration/core/world_map.h"
 #include "polyhedral_exploration/tools/scan_options.h"
 
@@ -91,6 +93,24 @@ TEST(ConfigFiles, MapperYamlHasTheMapScanDefaults) {
   for (const auto& [name, value] : mapScanDefaults()) {
     const auto it = yaml.find(name);
     ASSERT_NE(it, yaml.end()) << name << " missing from mapper.yaml";
+    EXPECT_DOUBLE_EQ(yamlNumber(it->second), value) << name;
+  }
+}
+
+// The OctoMap baseline's own parameters (config/octomap_mapper.yaml) are the core's defaults.
+TEST(ConfigFiles, OctomapMapperYamlHasTheCoreDefaults) {
+  const auto yaml = readFlatYaml(PE_CONFIG_DIR "/octomap_mapper.yaml");
+  const pe::OctomapConfig octomap;
+  const pe::VoxelPlannerConfig planner;
+  const std::map<std::string, double> defaults = {
+      {"resolution", octomap.resolution},         {"prob_hit", octomap.prob_hit},
+      {"prob_miss", octomap.prob_miss},           {"clamping_min", octomap.clamping_min},
+      {"clamping_max", octomap.clamping_max},     {"cluster_radius", planner.cluster_radius},
+      {"reach_distance", planner.reach_distance},
+  };
+  for (const auto& [name, value] : defaults) {
+    const auto it = yaml.find(name);
+    ASSERT_NE(it, yaml.end()) << name << " missing from octomap_mapper.yaml";
     EXPECT_DOUBLE_EQ(yamlNumber(it->second), value) << name;
   }
 }

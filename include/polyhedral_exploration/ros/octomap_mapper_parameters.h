@@ -16,7 +16,8 @@ struct OctomapMapperParameters {
   MapperParameters shared;     // read by readMapperParameters
   OctomapConfig octomap;       // resolution, prob_hit, prob_miss, clamping_min, clamping_max
   VoxelPlannerConfig planner;  // the shared planner fields, cluster_radius, reach_distance
-  int stride = 1;              // every stride-th pixel in rows and columns is inserted
+  int stride = 2;              // every stride-th pixel in rows and columns is inserted
+                               // (config/octomap_mapper.yaml says why)
   double map_period = 1.0;     // seconds (of the frames' stamps) between maps: a frame that
                                // publishes one is a keyframe, and the planner plans on it
 };
