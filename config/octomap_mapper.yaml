@@ -9,7 +9,8 @@ clamping_max: 0.97
 stride: 2                     # every stride-th pixel in rows and columns is inserted: at 4.5 m
                               # a Kinect's pixels lie 0.9 cm apart, so every second one still
                               # hits every 5 cm voxel, at a quarter of the rays' cost
-map_period: 1.0               # seconds of frame stamps between keyframes (planner, published maps)
+map_period: 1.0               # seconds of frame stamps: at most one keyframe (a new view, by the
+                              # mapper's keyframe_distance and keyframe_angle) this often
 cluster_radius: 0.5           # metres: a frontier cluster grows at most this far from its seed
 reach_distance: 1.0           # metres through free voxels from the last voxel with clearance to a
                               # frontier voxel (no more than the loop's view_distance, 1.2 m: the

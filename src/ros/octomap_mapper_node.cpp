@@ -5,10 +5,12 @@
 // (voxel_planner.h), so that the same exploration loop, robot and simulator run either
 // (explore_sim.launch mapper:=octomap). A thin adapter: the work is the core's.
 //
-// Every map_period (of the frames' stamps) a frame is a keyframe: the planner is rebuilt on the
-// tree as it is then, and frontier_goals (the faces of the goal-sized frontier clusters) and
-// octomap_point_cloud_centers (the occupied voxels' centres, octomap_server's topic) are published.
-// Every frame received is answered by one ScanStats on scan_stats, as the polyhedral mapper's.
+// A frame from a new view, at most one every map_period (of the frames' stamps), is a keyframe:
+// the planner is rebuilt on the tree as it is then, and frontier_goals (the faces of the goal-sized
+// frontier clusters) and octomap_point_cloud_centers (the occupied voxels' centres,
+// octomap_server's topic) are published. Every frame received is answered by one ScanStats on
+// scan_stats, as the polyhedral mapper's.
+#include <cmath>
 #include <memory>
 #include <sstream>
 #include <string>
@@ -90,10 +92,11 @@ class OctomapMapper {
       stats.integrated = true;
       stats.union_status = "ok";
       const double t = msg->header.stamp.toSec();
-      if (keyframes_ == 0 || t - last_keyframe_s_ >= params_.map_period - 1e-6) {
+      if (isKeyframe(t, pose)) {
         pe::StageClock plan_clock;
         keyframe(msg->header);
         last_keyframe_s_ = t;
+        last_keyframe_pose_ = pose;
         stats.keyframe = true;
         stats.plan_ms = plan_clock.lapMs();
         pending_build_ms_ += stats.plan_ms;
@@ -106,6 +109,20 @@ class OctomapMapper {
     stats.map_bytes = tree_.memoryUsage();
     stats.total_ms = clock.lapMs();
     stats_pub_.publish(stats);
+  }
+
+  // The first frame, and then one map_period after the last keyframe when the camera has moved
+  // keyframe_distance or turned keyframe_angle from it (the polyhedral map's keyframe rule, its
+  // parameters): a robot that stands still sees nothing new, and the loop must see its map
+  // unchanged to notice that it is stuck.
+  bool isKeyframe(double t, const Eigen::Isometry3d& pose) const {
+    if (keyframes_ == 0) return true;
+    if (t - last_keyframe_s_ < params_.map_period - 1e-6) return false;
+    const double moved = (pose.translation() - last_keyframe_pose_.translation()).norm();
+    const double turned =
+        Eigen::AngleAxisd(last_keyframe_pose_.rotation().transpose() * pose.rotation()).angle();
+    return moved >= params_.shared.map.keyframe_distance ||
+           turned * 180.0 / M_PI >= params_.shared.map.keyframe_angle;
   }
 
   // The planner on the tree as it is now, and the maps the loop and the evaluation read.
@@ -212,6 +229,7 @@ class OctomapMapper {
   uint32_t frames_ = 0;
   uint32_t keyframes_ = 0;
   double last_keyframe_s_ = 0.0;
+  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();
   double pending_build_ms_ = 0.0;
   ros::Publisher stats_pub_, goals_pub_, centres_pub_;
   ros::ServiceServer plan_service_, measure_service_, save_service_;

@@ -126,7 +126,8 @@ def test_the_octomap_baseline_explores_the_room_through_the_same_loop(room, tmp_
     result = json.loads((out / "exploration.json").read_text())
     assert result["status"] in ("complete", "time_limit"), result["reason"]
     assert result["collisions"] == 0
-    assert result["frames"] > 100 and result["keyframes"] >= 50  # one keyframe a second
+    # Keyframes are new views, at most one a second (map_period).
+    assert result["frames"] > 100 and 5 < result["keyframes"] <= result["frames"] // 5 + 1
     assert result["path_length_m"] > 2.0 and result["map_bytes"] > 0
     observable, samples = read_ground_truth(str(out / "ground_truth.ply"))
     centres = read_octomap_obstacles(str(out / "map.bt"))

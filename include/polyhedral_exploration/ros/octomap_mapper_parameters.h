@@ -18,8 +18,8 @@ struct OctomapMapperParameters {
   VoxelPlannerConfig planner;  // the shared planner fields, cluster_radius, reach_distance
   int stride = 2;              // every stride-th pixel in rows and columns is inserted
                                // (config/octomap_mapper.yaml says why)
-  double map_period = 1.0;     // seconds (of the frames' stamps) between maps: a frame that
-                               // publishes one is a keyframe, and the planner plans on it
+  double map_period = 1.0;     // seconds (of the frames' stamps): at most one keyframe (a new
+                               // view; the planner is rebuilt, the maps published) this often
 };
 
 // Throws std::invalid_argument naming the parameter for a value of the wrong type or out of range.
