@@ -5,7 +5,8 @@
 // (voxel_planner.h), so that the same exploration loop, robot and simulator run either
 // (explore_sim.launch mapper:=octomap). A thin adapter: the work is the core's.
 //
-// A frame from a new view, at most one every map_period (of the frames' stamps), is a keyframe:
+// A frame from a new view (away from every keyframe so far), at most one every map_period (of the
+// frames' stamps), is a keyframe:
 // the planner is rebuilt on the tree as it is then, and frontier_goals (the faces of the goal-sized
 // frontier clusters) and octomap_point_cloud_centers (the occupied voxels' centres,
 // octomap_server's topic) are published. Every frame received is answered by one ScanStats on
@@ -96,7 +97,7 @@ class OctomapMapper {
         pe::StageClock plan_clock;
         keyframe(msg->header);
         last_keyframe_s_ = t;
-        last_keyframe_pose_ = pose;
+        keyframe_poses_.push_back(pose);
         stats.keyframe = true;
         stats.plan_ms = plan_clock.lapMs();
         pending_build_ms_ += stats.plan_ms;
@@ -111,18 +112,21 @@ class OctomapMapper {
     stats_pub_.publish(stats);
   }
 
-  // The first frame, and then one map_period after the last keyframe when the camera has moved
-  // keyframe_distance or turned keyframe_angle from it (the polyhedral map's keyframe rule, its
-  // parameters): a robot that stands still sees nothing new, and the loop must see its map
-  // unchanged to notice that it is stuck.
+  // A new view, at most one map_period after the last keyframe: the camera keyframe_distance or
+  // keyframe_angle away from every keyframe so far (the polyhedral map's keyframe rule, its
+  // parameters). A robot that stands still, or rocks between views it had, sees nothing new; the
+  // loop replans on keyframes, and must not replan it out of noticing that it is stuck.
   bool isKeyframe(double t, const Eigen::Isometry3d& pose) const {
-    if (keyframes_ == 0) return true;
+    if (keyframe_poses_.empty()) return true;
     if (t - last_keyframe_s_ < params_.map_period - 1e-6) return false;
-    const double moved = (pose.translation() - last_keyframe_pose_.translation()).norm();
-    const double turned =
-        Eigen::AngleAxisd(last_keyframe_pose_.rotation().transpose() * pose.rotation()).angle();
-    return moved >= params_.shared.map.keyframe_distance ||
-           turned * 180.0 / M_PI >= params_.shared.map.keyframe_angle;
+    const double max_angle = params_.shared.map.keyframe_angle * M_PI / 180.0;
+    for (const Eigen::Isometry3d& view : keyframe_poses_) {
+      const double moved = (pose.translation() - view.translation()).norm();
+      const double turned =
+          Eigen::AngleAxisd(view.rotation().transpose() * pose.rotation()).angle();
+      if (moved < params_.shared.map.keyframe_distance && turned < max_angle) return false;
+    }
+    return true;
   }
 
   // The planner on the tree as it is now, and the maps the loop and the evaluation read.
@@ -229,7 +233,7 @@ class OctomapMapper {
   uint32_t frames_ = 0;
   uint32_t keyframes_ = 0;
   double last_keyframe_s_ = 0.0;
-  Eigen::Isometry3d last_keyframe_pose_ = Eigen::Isometry3d::Identity();
+  std::vector<Eigen::Isometry3d> keyframe_poses_;  // the camera's, world frame
   double pending_build_ms_ = 0.0;
   ros::Publisher stats_pub_, goals_pub_, centres_pub_;
   ros::ServiceServer plan_service_, measure_service_, save_service_;
