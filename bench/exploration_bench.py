@@ -50,10 +50,15 @@ def prepare(name, spec, out):
     return path, start, bounds
 
 
+def run_folder(out, name, mapper, seed):
+    """Where the run of scene `name` with `mapper` and Kinect noise `seed` writes its outputs."""
+    return os.path.join(out, "%s_%s_seed%d" % (name, mapper, seed))
+
+
 def run_scene(name, mapper, seed, out, reuse=False):
     spec, time_limit = SCENES[name]
     scene, start, bounds = prepare(name, spec, out)
-    run = os.path.join(out, "%s_%s_seed%d" % (name, mapper, seed))
+    run = run_folder(out, name, mapper, seed)
     os.makedirs(run, exist_ok=True)
     result_path = os.path.join(run, "exploration.json")
     truth = os.path.join(out, name + "_truth.ply")

@@ -13,7 +13,8 @@ of the comparison.
 
   independent_evaluation.py --runs DIR [--scenes room_1x1 ...] [--results bench/results]
 
-DIR is exploration_bench.py's --out (DIR/NAME/map.ply; the procedural scenes' DIR/NAME.ply).
+DIR is exploration_bench.py's --out (the polyhedral map of each scene's seed-1 run,
+DIR/NAME_polyhedral_seed1/map.ply; the procedural scenes' DIR/NAME.ply).
 Prints JSON and a table; writes both to --results (independent_evaluation.{json,md}).
 """
 import argparse
@@ -27,7 +28,7 @@ from scipy.spatial import cKDTree
 
 HERE = os.path.dirname(os.path.abspath(__file__))
 sys.path.insert(0, HERE)
-from exploration_bench import SCENES, SHARED_SCENES, write_results  # noqa: E402
+from exploration_bench import SCENES, SHARED_SCENES, run_folder, write_results  # noqa: E402
 
 from polyhedral_exploration.evaluation import evaluate, read_map_obstacles, read_ply, \
     sample_triangles  # noqa: E402
@@ -41,7 +42,7 @@ def scene_of(name, runs):
     spec = SCENES[name][0]
     if spec[0].endswith(".ply"):
         return os.path.join(SHARED_SCENES, spec[0]), [float(v) for v in spec[2].split()]
-    with open(os.path.join(runs, name, "exploration.json")) as stream:
+    with open(os.path.join(run_folder(runs, name, "polyhedral", 1), "exploration.json")) as stream:
         bounds = json.load(stream)["bounds"]
     return os.path.join(runs, name + ".ply"), bounds
 
@@ -115,7 +116,7 @@ def main():
     rows = []
     for name in args.scenes:
         scene_path, bounds = scene_of(name, args.runs)
-        map_path = os.path.join(args.runs, name, "map.ply")
+        map_path = os.path.join(run_folder(args.runs, name, "polyhedral", 1), "map.ply")
         a = package(scene_path, map_path, bounds)
         b = independent(scene_path, map_path, bounds, args.per_m2)
         rows.append({"scene": name, "package": a, "independent": b,
