@@ -7,8 +7,8 @@ prob_miss: 0.4
 clamping_min: 0.12
 clamping_max: 0.97
 stride: 2                     # every stride-th pixel in rows and columns is inserted: at 4.5 m
-                              # a Kinect's pixels lie 0.9 cm apart, so every second one still
-                              # hits every 5 cm voxel, at a quarter of the rays' cost
+                              # a Kinect's pixels lie 0.9 cm apart, every second one 1.7 cm, well
+                              # inside a 5 cm voxel (docs/baseline.md)
 map_period: 1.0               # seconds of frame stamps: at most one keyframe (a new view, by the
                               # mapper's keyframe_distance and keyframe_angle) this often
 cluster_radius: 0.5           # metres: a frontier cluster grows at most this far from its seed
