@@ -5,6 +5,8 @@ OctoMap baseline: mapper:=octomap) and each seed of the simulated Kinect's noise
 measured against what the camera could observe from the reachable free space
 (observable_surface), live during the run (evaluate_live: the time and path length to a completion
 ratio of 0.9) and at its end (evaluate_map; an OcTree's occupied voxel centres as its surface).
+What the camera saw along the run's trajectory, whatever the map kept of it, is measured beside
+it (observable_surface --trajectory: the share seen, and the time and path length to 0.9 of it).
 Prints JSON and a table, the OctoMap rows' figures also as ratios to the polyhedral run of the
 same scene and seed; writes both to --results (bench/results/exploration_bench.{json,md}).
 
@@ -18,7 +20,10 @@ import json
 import os
 import sys
 
-from polyhedral_exploration.evaluation import (evaluate, read_ground_truth, read_map_obstacles,
+import numpy as np
+
+from polyhedral_exploration.evaluation import (camera_coverage, evaluate, read_ground_truth,
+                                               read_ground_truth_samples, read_map_obstacles,
                                                read_octomap_obstacles)
 from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
 from polyhedral_exploration.scene_generator import make_scene, write_scene
@@ -95,7 +100,26 @@ def run_scene(name, mapper, seed, out, reuse=False):
                 "accuracy_m": round(figures["accuracy_m"], 4), "map_faces": result["map_faces"],
                 "map_bytes": result["map_bytes"],
                 "map_file_bytes": os.path.getsize(os.path.join(run, map_file))})
+    row.update(seen_figures(scene, bounds, truth, run))
     return row
+
+
+def seen_figures(scene, bounds, truth, run):
+    """What the camera saw along the run (observable_surface --trajectory on the ground truth's
+    samples): the share of the observable ones, and the simulated time and path length by which
+    it saw 0.9 of them (progress.jsonl's path length at that time)."""
+    seen_path = os.path.join(run, "seen_surface.ply")
+    observable_surface(scene, bounds, None, seen_path,
+                       trajectory=os.path.join(run, "trajectory.txt"))
+    share, time_s = camera_coverage(seen_path, read_ground_truth_samples(truth)[1])
+    figures = {"seen_ratio": round(share, 3), "seen_time_to_90_s": time_s,
+               "seen_path_to_90_m": None}
+    if time_s is not None:
+        progress = [json.loads(line) for line in open(os.path.join(run, "progress.jsonl"))]
+        figures["seen_path_to_90_m"] = round(float(np.interp(
+            time_s, [p["sim_time_s"] for p in progress],
+            [p["path_length_m"] for p in progress])), 1)
+    return figures
 
 
 def with_ratios(rows):
@@ -109,7 +133,7 @@ def with_ratios(rows):
             continue
         ratios = {}
         for key in ("sim_time_s", "path_length_m", "sim_time_to_90_s", "path_length_to_90_m",
-                    "map_file_bytes", "map_bytes"):
+                    "seen_time_to_90_s", "seen_path_to_90_m", "map_file_bytes", "map_bytes"):
             if p.get(key) is not None and r.get(key):
                 ratios[key] = round(p[key] / r[key], 3)
         r["polyhedral_over_octomap"] = ratios
@@ -128,26 +152,30 @@ def write_results(folder, name, rows, markdown):
 def table(rows):
     lines = ["| scene | mapper | seed | status | sim s | wall s | path m | collisions "
              "| completion ratio at 5 cm | accuracy cm | 90%: sim s, path m "
+             "| camera saw | it saw 90%: sim s, path m "
              "| frame ms (median, max) | plan ms (median, max) | map file bytes "
-             "| polyhedral / octomap: sim s, path m, to 90% sim s, path m, file bytes |",
-             "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
+             "| polyhedral / octomap: sim s, path m, to 90% sim s, path m, "
+             "saw 90% sim s, path m, file bytes |",
+             "|---|---|---:|---|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---:|---|"]
     for r in rows:
         if "completion_ratio" not in r:
             lines.append("| %s | %s | %d | %s |%s" % (r["scene"], r["mapper"], r["seed"],
-                                                      r["status"], " |" * 11))
+                                                      r["status"], " |" * 13))
             continue
         to_90 = "%.0f, %.1f" % (r["sim_time_to_90_s"], r["path_length_to_90_m"]) \
             if r["sim_time_to_90_s"] is not None else "not reached"
+        saw_90 = "%.0f, %.1f" % (r["seen_time_to_90_s"], r["seen_path_to_90_m"]) \
+            if r["seen_time_to_90_s"] is not None else "not reached"
         ratios = r.get("polyhedral_over_octomap")
         ratio_text = ", ".join("%.2f" % ratios[k] if k in ratios else "-" for k in (
             "sim_time_s", "path_length_m", "sim_time_to_90_s", "path_length_to_90_m",
-            "map_file_bytes")) if ratios else ""
-        lines.append("| %s | %s | %d | %s | %.1f | %.0f | %.1f | %d | %.3f | %.1f | %s "
+            "seen_time_to_90_s", "seen_path_to_90_m", "map_file_bytes")) if ratios else ""
+        lines.append("| %s | %s | %d | %s | %.1f | %.0f | %.1f | %d | %.3f | %.1f | %s | %.3f | %s "
                      "| %.0f, %.0f | %.0f, %.0f | %d | %s |"
                      % (r["scene"], r["mapper"], r["seed"], r["status"], r["sim_time_s"],
                         r["wall_time_s"], r["path_length_m"], r["collisions"],
-                        r["completion_ratio"], 100 * r["accuracy_m"], to_90,
-                        r["frame_ms_median"], r["frame_ms_max"], r["plan_ms_median"],
+                        r["completion_ratio"], 100 * r["accuracy_m"], to_90, r["seen_ratio"],
+                        saw_90, r["frame_ms_median"], r["frame_ms_max"], r["plan_ms_median"],
                         r["plan_ms_max"], r["map_file_bytes"], ratio_text))
     return "\n".join(lines)
 

@@ -233,6 +233,22 @@ def read_ground_truth_samples(path):
     return points, v["observable"] > 0
 
 
+def camera_coverage(trajectory_samples, observable, share=0.9):
+    """What the camera saw, whatever the map kept: of the `observable` samples (M,) of a ground
+    truth, the share that an observable_surface --trajectory PLY of the same samples marks seen,
+    and the time stamp (s) by which `share` of them was first seen (None: never)."""
+    v = read_ply(trajectory_samples).get("vertex", {})
+    if "first_seen_s" not in v or len(v["first_seen_s"]) != len(observable):
+        raise PlyError("%s: not the same samples with first_seen_s (observable_surface "
+                       "--trajectory)" % trajectory_samples)
+    first = np.sort(np.asarray(v["first_seen_s"], dtype=float)[observable])  # NaN last
+    if len(first) == 0:
+        raise ValueError("no observable sample")
+    seen = np.isfinite(first)
+    rank = int(math.ceil(share * len(first))) - 1
+    return float(np.mean(seen)), (float(first[rank]) if seen[max(rank, 0)] else None)
+
+
 # The states of heldout_eval's --points PLY.
 NEAR, CONTRADICTED, NEITHER = 0, 1, 2
 HELDOUT_COLOURS = np.array([[0.1, 0.8, 0.1],   # near the map's surface: green

@@ -44,9 +44,11 @@ class ExplorationConfig(object):
                                             # its plane (edge-on, a view reveals nothing behind it)
         self.max_viewpoints = 40      # viewpoints tried (a plan each; one out of free space
                                       # fails at once) before approaching along the path
-        self.top_margin = 0.0         # metres under the bounds' top where no frontier is a goal
-                                      # (a level camera leaves that layer unknown right above
-                                      # itself; docs/exploration.md); 0: none
+        self.top_layer = 0.0          # metres under the bounds' top whose frontiers are goals
+                                      # only when no other is reachable (a level camera leaves
+                                      # the space right above itself unknown; without a ceiling,
+                                      # only views from afar close it: docs/exploration.md);
+                                      # 0: all frontiers alike
         for key, value in overrides.items():
             if not hasattr(self, key):
                 raise ValueError("unknown exploration setting '%s'" % key)
@@ -65,21 +67,25 @@ class ExplorationConfig(object):
                                 ("view_distance", -1e-9, 10.0), ("replan_period_s", -1e-9, 1e4),
                                 ("max_view_elevation_deg", 0.0, 89.0),
                                 ("min_view_incidence_deg", -1e-9, 89.0),
-                                ("top_margin", -1e-9, 10.0)):
+                                ("top_layer", -1e-9, 10.0)):
             value = getattr(self, name)
             if not (math.isfinite(value) and low < value <= high):
                 raise ValueError("%s is %g; allowed: (%g, %g]" % (name, value, low, high))
-        if self.top_margin >= hi[2] - lo[2]:
-            raise ValueError("top_margin is %g m; it must be less than the bounds' height %g m"
-                             % (self.top_margin, hi[2] - lo[2]))
         if not 1 <= self.max_tries <= 100 or not 1 <= self.stall_frames <= 10000 or \
                 not 0 <= self.max_viewpoints <= 100:
             raise ValueError("max_tries and stall_frames must be positive, max_viewpoints not "
                              "negative")
 
-    def goal_bounds(self):
-        """The bounds in which frontiers are goals: `bounds` without the top_margin layer."""
-        return self.bounds[:5] + (self.bounds[5] - self.top_margin,)
+    def lower_bounds(self):
+        """The bounds in which frontiers are goals first: `bounds` without the top layer."""
+        return self.bounds[:5] + (self.bounds[5] - self.top_layer,)
+
+    def layered(self):
+        """Whether frontiers under the top layer come first (a layer thinner than the bounds)."""
+        return 0.0 < self.top_layer < self.bounds[5] - self.bounds[2]
+
+    def in_top_layer(self, point):
+        return self.layered() and float(point[2]) > self.bounds[5] - self.top_layer
 
     def contains(self, point):
         p = np.asarray(point, dtype=float)
@@ -374,8 +380,7 @@ class Explorer(object):
         c = self.config
         self.plans += 1
         self._planned_at = obs.time_s
-        nearest = self.planner.nearest_frontier(obs.position, c.goal_bounds(),
-                                                self._blacklist_points())
+        nearest = self._nearest_frontier(obs.position)
         self.last_plan = nearest
         if self.goal is not None:
             current, view, length = self._approach(obs, self.goal, self.goal_normal, None,
@@ -384,7 +389,8 @@ class Explorer(object):
                 same = nearest.found and np.linalg.norm(nearest.frontier - self.goal) <= \
                     c.goal_radius
                 clearly_nearer = nearest.found and not same and \
-                    nearest.length_m < c.hysteresis * length
+                    (nearest.length_m < c.hysteresis * length or
+                     c.in_top_layer(self.goal) and not c.in_top_layer(nearest.frontier))
                 if not clearly_nearer:
                     self.view = view
                     self.state = "navigating"
@@ -397,6 +403,18 @@ class Explorer(object):
         waypoints, self.view, _ = self._approach(obs, nearest.frontier, nearest.normal, nearest)
         self.state = "navigating"
         return self._send(waypoints)
+
+    def _nearest_frontier(self, position):
+        """The planner's nearest frontier under the top layer, else (none left there) in the
+        whole bounds."""
+        c = self.config
+        if c.layered():
+            plan = self.planner.nearest_frontier(position, c.lower_bounds(),
+                                                 self._blacklist_points())
+            if plan.found:
+                return plan
+            self.plans += 1
+        return self.planner.nearest_frontier(position, c.bounds, self._blacklist_points())
 
     def _complete_reason(self, plan):
         unreachable = plan.frontiers_unreached

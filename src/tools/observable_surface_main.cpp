@@ -6,6 +6,7 @@
 
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -77,7 +78,9 @@ void printHelp() {
          "  --half-vertical-fov DEG   the level camera's (default 24.6)\n"
          "  --max-incidence-angle DEG (default 80)\n"
          "  --seed N                  of the sampling (default 1)\n"
-         "  --output FILE.ply         the samples: float x y z, uchar observable\n"
+         "  --output FILE.ply         the samples: float x y z, uchar observable (and with\n"
+         "                            --trajectory float first_seen_s: the first pose's time\n"
+         "                            stamp, NaN if none)\n"
          "  --stats FILE.json         counts and times\n\n"
          "Exit status: 0 ok, 1 bad input, 2 usage error.\n";
 }
@@ -190,6 +193,7 @@ int run(const Arguments& args) {
       pe::sampleSurface(scene, args.bounds, args.density, static_cast<uint32_t>(args.seed));
   const double sample_ms = clock.lapMs();
   std::vector<uint8_t> observable;
+  std::vector<float> first_seen_s;  // with --trajectory: the time stamp of the first pose seeing it
   size_t views = 0;
   if (args.has_start) {
     std::vector<Eigen::Vector3f> viewpoints;
@@ -202,13 +206,20 @@ int run(const Arguments& args) {
     observable = pe::observableFromViewpoints(caster, samples, viewpoints, args.config);
   } else {
     std::vector<Eigen::Isometry3d> poses;
+    std::vector<double> stamps;
     const auto trajectory = pe::readTumTrajectory(args.trajectory);
     for (size_t i = 0; i < trajectory.size(); i += args.stride) {
       poses.push_back(trajectory[i].T_world_camera);
+      stamps.push_back(trajectory[i].stamp);
     }
     views = poses.size();
-    observable = pe::observableFromPoses(caster, samples, poses, pe::PinholeIntrinsics(), 640, 480,
-                                         args.config);
+    const std::vector<uint32_t> seen_by = pe::firstSeeingPoses(
+        caster, samples, poses, pe::PinholeIntrinsics(), 640, 480, args.config);
+    for (uint32_t pose : seen_by) {
+      observable.push_back(pose != pe::kNotSeen);
+      first_seen_s.push_back(pose != pe::kNotSeen ? static_cast<float>(stamps[pose])
+                                                  : std::numeric_limits<float>::quiet_NaN());
+    }
   }
   const double observe_ms = clock.lapMs();
   size_t seen = 0;
@@ -219,10 +230,11 @@ int run(const Arguments& args) {
          "samples ("
       << args.density << " per m^2)\nelement vertex " << samples.points.size()
       << "\nproperty float x\nproperty float y\nproperty float z\nproperty uchar observable\n"
-         "end_header\n";
+      << (first_seen_s.empty() ? "" : "property float first_seen_s\n") << "end_header\n";
   for (size_t i = 0; i < samples.points.size(); ++i) {
     out.write(reinterpret_cast<const char*>(samples.points[i].data()), 12);
     out.put(static_cast<char>(observable[i]));
+    if (!first_seen_s.empty()) out.write(reinterpret_cast<const char*>(&first_seen_s[i]), 4);
   }
   file.commit();
   pe::JsonWriter json;

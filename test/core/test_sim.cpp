@@ -15,6 +15,7 @@
 #include "../common/box_scene.h"
 #include "polyhedral_exploration/core/sim/depth_camera.h"
 #include "polyhedral_exploration/core/sim/holonomic_robot.h"
+#include "polyhedral_exploration/core/sim/observability.h"
 #include "polyhedral_exploration/core/sim/ray_caster.h"
 #include "polyhedral_exploration/core/sim/scene_mesh.h"
 
@@ -65,6 +66,42 @@ TEST(RayCaster, AxisRaysFromInsideAClosedBoxHitItsWallsExactly) {
     EXPECT_FALSE(caster.occluded(origin, ray.first, 0.0f, ray.second - 0.01f));
   }
   EXPECT_FALSE(caster.cast(origin, Eigen::Vector3f::UnitX(), 0.0f, 3.0f).hit);  // short ray
+}
+
+TEST(Observability, EachSampleIsFirstSeenFromTheEarliestPoseThatSeesIt) {
+  const pe::SceneMesh scene = boxScene({-3, -3, 0}, {3, 3, 3});
+  const pe::RayCaster caster(scene);
+  const pe::SurfaceSamples samples = pe::sampleSurface(
+      scene, Eigen::AlignedBox3d(Eigen::Vector3d(-4, -4, -1), Eigen::Vector3d(4, 4, 4)), 400, 1);
+  // Pose 0 sees the wall at x = 3 from 4 m, pose 1 from 2 m (the nearer view is tried first,
+  // the earlier one counts); pose 2 looks the other way, at the wall at x = -3.
+  Eigen::Isometry3d back = lookingAlongX({0, 0, 1.5});
+  back.linear() =
+      Eigen::AngleAxisd(M_PI, Eigen::Vector3d::UnitZ()).toRotationMatrix() * back.linear();
+  const std::vector<Eigen::Isometry3d> poses = {lookingAlongX({-1, 0, 1.5}),
+                                                lookingAlongX({1, 0, 1.5}), back};
+  const std::vector<uint32_t> seen_by =
+      pe::firstSeeingPoses(caster, samples, poses, pe::PinholeIntrinsics(), 640, 480, {});
+  ASSERT_EQ(seen_by.size(), samples.points.size());
+  int front = 0, behind = 0, aside = 0;
+  for (size_t i = 0; i < samples.points.size(); ++i) {
+    const Eigen::Vector3f& p = samples.points[i];
+    const bool central = std::abs(p.y()) < 1.0f && std::abs(p.z() - 1.5f) < 0.8f;
+    if (central && p.x() > 2.99f) {
+      EXPECT_EQ(seen_by[i], 0u) << p.transpose();
+      ++front;
+    } else if (central && p.x() < -2.99f) {
+      EXPECT_EQ(seen_by[i], 2u) << p.transpose();
+      ++behind;
+    } else if (std::abs(p.y()) > 2.99f) {  // the side walls: outside every view
+      EXPECT_EQ(seen_by[i], pe::kNotSeen) << p.transpose();
+      ++aside;
+    }
+    EXPECT_NE(seen_by[i], 1u) << "pose 1 sees nothing pose 0 has not seen: " << p.transpose();
+  }
+  EXPECT_GT(front, 100);
+  EXPECT_GT(behind, 100);
+  EXPECT_GT(aside, 1000);
 }
 
 TEST(DepthCamera, ExactDepthOfAWallAFloorAndACeilingAtKnownPoses) {

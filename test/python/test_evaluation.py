@@ -10,9 +10,9 @@ import numpy as np
 import pytest
 
 from polyhedral_exploration.evaluation import COVERED, MISSED, OCTOMAP_DEPTH, UNOBSERVABLE, \
-    distance_colours, frontier_area, read_ground_truth_samples, sample_states, PlyError, evaluate, \
-    octomap_occupied_centres, read_ground_truth, read_map_obstacles, read_octomap, \
-    read_octomap_obstacles, sample_triangles
+    camera_coverage, distance_colours, frontier_area, read_ground_truth_samples, sample_states, \
+    PlyError, evaluate, octomap_occupied_centres, read_ground_truth, read_map_obstacles, \
+    read_octomap, read_octomap_obstacles, sample_triangles
 
 SCRIPT = os.path.join(os.path.dirname(__file__), "..", "..", "scripts", "evaluate_map")
 
@@ -256,3 +256,28 @@ def test_the_cli_shows_held_out_points_and_refuses_bad_ones(tmp_path):
                              capture_output=True, text=True, env=env)
     assert refused.returncode == 1 and refused.stderr.strip().count("\n") == 0, refused.stderr
     assert "bad.ply" in refused.stderr and "state" in refused.stderr
+
+
+def trajectory_samples_ply(path, first_seen_s):
+    """observable_surface --trajectory's PLY, written by hand (binary, 17 bytes a sample)."""
+    record = np.dtype([("x", "<f4"), ("y", "<f4"), ("z", "<f4"), ("observable", "u1"),
+                       ("first_seen_s", "<f4")])
+    body = np.zeros(len(first_seen_s), dtype=record)
+    body["first_seen_s"] = first_seen_s
+    body["observable"] = np.isfinite(first_seen_s)
+    header = ("ply\nformat binary_little_endian 1.0\nelement vertex %d\nproperty float x\n"
+              "property float y\nproperty float z\nproperty uchar observable\n"
+              "property float first_seen_s\nend_header\n" % len(first_seen_s)).encode()
+    return write(path, header + body.tobytes())
+
+
+def test_camera_coverage_is_the_share_seen_and_when_a_share_was_first_seen(tmp_path):
+    # Ten observable samples, first seen at 1..9 s and never; one more, seen, not observable.
+    path = trajectory_samples_ply(tmp_path / "seen.ply", [5, 1, 2, 3, 4, float("nan"), 6, 7, 8,
+                                                          9, 0.5])
+    observable = np.array([True] * 10 + [False])
+    assert camera_coverage(path, observable) == (pytest.approx(0.9), 9.0)
+    assert camera_coverage(path, observable, share=0.5) == (pytest.approx(0.9), 5.0)
+    assert camera_coverage(path, observable, share=0.95)[1] is None
+    with pytest.raises(PlyError):
+        camera_coverage(path, observable[:-1])  # not the same samples

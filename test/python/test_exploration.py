@@ -169,7 +169,7 @@ def test_no_frontier_at_all_completes_after_the_turn():
 
 @pytest.mark.parametrize("overrides", [dict(bounds=(0, 0, 0, 1, 1)), dict(hysteresis=2.0),
                                        dict(time_limit_s=float("nan")), dict(max_tries=0),
-                                       dict(top_margin=3.0), dict(no_such_setting=1.0)])
+                                       dict(top_layer=-1.0), dict(no_such_setting=1.0)])
 def test_bad_settings_are_refused_with_their_name(overrides):
     bounds = overrides.pop("bounds", BOUNDS)
     with pytest.raises(ValueError) as error:
@@ -188,20 +188,35 @@ class FakeWorldInBounds(FakeWorld):
         return FakeWorld(inside).nearest_frontier(start, bounds, blacklist)
 
 
-def test_frontiers_in_the_layer_under_the_bounds_top_are_no_goals_with_a_top_margin():
+def test_frontiers_in_the_top_layer_are_goals_only_when_none_is_left_under_it():
+    # The nearer frontier (5, 5, 2.8) is in the 0.3 m layer under the top: the farther one first.
     world = FakeWorldInBounds([(5.0, 5.0, 2.8), (8.0, 8.0, 1.0)])
-    decision = turn_and_plan(make(world, top_margin=0.3), (1.0, 1.0, 1.0))
+    decision = turn_and_plan(make(world, top_layer=0.3), (4.0, 4.0, 1.0))
     assert world.asked_bounds == BOUNDS[:5] + (BOUNDS[5] - 0.3,)
-    assert decision.path and tuple(decision.path[-1][:2]) != (5.0, 5.0)
+    assert decision.path and np.linalg.norm(np.array(decision.path[-1][:3]) - (8, 8, 1)) < 1.5
+    # Alone, the frontier in the layer is a goal: asked for in the whole bounds.
     world = FakeWorldInBounds([(5.0, 5.0, 2.8)])
-    decisions, _, _ = follow(make(world, top_margin=0.3), (1.0, 1.0, 1.0))
-    assert decisions[-1].status == COMPLETE
-    # By default (no margin) the frontier at 2.8 m is a goal.
-    world = FakeWorldInBounds([(5.0, 5.0, 2.8)])
-    decisions, _, _ = follow(make(world), (1.0, 1.0, 1.0), steps=3)
+    decision = turn_and_plan(make(world, top_layer=0.3), (1.0, 1.0, 1.0))
     assert world.asked_bounds == BOUNDS
-    assert any(d.path and np.linalg.norm(np.array(d.path[-1][:3]) - (5.0, 5.0, 2.8)) < 1.5
-               for d in decisions)
+    assert decision.path and np.linalg.norm(np.array(decision.path[-1][:3]) - (5, 5, 2.8)) < 1.5
+    # Without a layer (0, or one as deep as the bounds) the nearest frontier is the goal.
+    world = FakeWorldInBounds([(5.0, 5.0, 2.8), (8.0, 8.0, 1.0)])
+    decision = turn_and_plan(make(world, top_layer=0.0), (4.0, 4.0, 1.0))
+    assert world.asked_bounds == BOUNDS
+    assert np.linalg.norm(np.array(decision.path[-1][:3]) - (5, 5, 2.8)) < 1.5
+    decision = turn_and_plan(make(world, top_layer=3.0), (4.0, 4.0, 1.0))
+    assert world.asked_bounds == BOUNDS
+    assert np.linalg.norm(np.array(decision.path[-1][:3]) - (5, 5, 2.8)) < 1.5
+
+
+def test_a_goal_in_the_top_layer_gives_way_to_a_frontier_under_it_however_far():
+    world = FakeWorldInBounds([(5.0, 5.0, 2.8)])
+    explorer = make(world, top_layer=0.3)
+    decision = turn_and_plan(explorer, (1.0, 1.0, 1.0))
+    assert np.linalg.norm(np.array(decision.path[-1][:3]) - (5, 5, 2.8)) < 1.5
+    world.frontiers.append(np.array([9.0, 9.0, 1.0]))  # farther, seen in the next keyframe
+    decision = explorer.step(Observation(1.4, (1.5, 1.5, 1.1), 0.0, True))
+    assert decision.path and np.linalg.norm(np.array(decision.path[-1][:3]) - (9, 9, 1)) < 1.5
 
 
 def test_cut_path_keeps_the_start_and_cuts_the_end():

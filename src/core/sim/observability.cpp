@@ -161,18 +161,28 @@ namespace {
 
 // Per sample: the eyes within `radius` that `sees(sample, eye)` accepts (range, field of view,
 // incidence), nearest first; a ray from each (at most max_candidates) until one reaches the
-// sample before anything else.
+// sample before anything else. The index of that eye (kNotSeen: none); with `earliest`, of the
+// first eye in their order that sees the sample (the eyes before the nearest seeing one are
+// tried in order, at most max_candidates of them: the poses of a trajectory, in time).
 template <typename Sees>
-std::vector<uint8_t> observableFromEyes(const RayCaster& scene, const SurfaceSamples& samples,
-                                        const std::vector<Eigen::Vector3f>& eyes, double radius,
-                                        const ObservabilityConfig& config, const Sees& sees) {
-  std::vector<uint8_t> observable(samples.points.size(), 0);
+std::vector<uint32_t> seeingEyes(const RayCaster& scene, const SurfaceSamples& samples,
+                                 const std::vector<Eigen::Vector3f>& eyes, double radius,
+                                 const ObservabilityConfig& config, bool earliest,
+                                 const Sees& sees) {
+  std::vector<uint32_t> seen_by(samples.points.size(), kNotSeen);
   const SampleGrid grid(eyes, config.max_range);
   const float cos_incidence = static_cast<float>(std::cos(config.max_incidence_angle * M_PI / 180));
   parallelFor(samples.points.size(), config.threads, [&](size_t first, size_t end) {
     std::vector<std::pair<float, uint32_t>> candidates;
+    std::vector<uint32_t> earlier;
     for (size_t i = first; i < end; ++i) {
       const Eigen::Vector3f& point = samples.points[i];
+      const auto reaches = [&](uint32_t e) {
+        const Eigen::Vector3f offset = point - eyes[e];
+        const float distance = offset.norm();
+        const RayHit hit = scene.cast(eyes[e], offset / distance, 0.0f, distance + 0.05f);
+        return hit.hit && sameSurface(hit.distance_m, distance, 0.005f + 0.002f * distance);
+      };
       candidates.clear();
       grid.forEachNear(point, radius, [&](uint32_t e) {
         if (!sees(point, e)) return;
@@ -183,15 +193,30 @@ std::vector<uint8_t> observableFromEyes(const RayCaster& scene, const SurfaceSam
       });
       const size_t tries = std::min<size_t>(candidates.size(), config.max_candidates);
       std::partial_sort(candidates.begin(), candidates.begin() + tries, candidates.end());
-      for (size_t c = 0; c < tries && !observable[i]; ++c) {
-        const float distance = candidates[c].first;
-        const Eigen::Vector3f& eye = eyes[candidates[c].second];
-        const RayHit hit = scene.cast(eye, (point - eye) / distance, 0.0f, distance + 0.05f);
-        observable[i] =
-            hit.hit && sameSurface(hit.distance_m, distance, 0.005f + 0.002f * distance);
+      for (size_t c = 0; c < tries && seen_by[i] == kNotSeen; ++c) {
+        if (reaches(candidates[c].second)) seen_by[i] = candidates[c].second;
+      }
+      if (!earliest || seen_by[i] == kNotSeen) continue;
+      earlier.clear();
+      for (const auto& candidate : candidates) {
+        if (candidate.second < seen_by[i]) earlier.push_back(candidate.second);
+      }
+      std::sort(earlier.begin(), earlier.end());
+      const size_t earlier_tries = std::min<size_t>(earlier.size(), config.max_candidates);
+      for (size_t c = 0; c < earlier_tries; ++c) {
+        if (reaches(earlier[c])) {
+          seen_by[i] = earlier[c];
+          break;
+        }
       }
     }
   });
+  return seen_by;
+}
+
+std::vector<uint8_t> flags(const std::vector<uint32_t>& seen_by) {
+  std::vector<uint8_t> observable(seen_by.size());
+  for (size_t i = 0; i < seen_by.size(); ++i) observable[i] = seen_by[i] != kNotSeen;
   return observable;
 }
 
@@ -201,22 +226,22 @@ std::vector<uint8_t> observableFromViewpoints(const RayCaster& scene, const Surf
                                               const std::vector<Eigen::Vector3f>& viewpoints,
                                               const ObservabilityConfig& config) {
   const float tan_fov = static_cast<float>(std::tan(config.half_vertical_fov * M_PI / 180));
-  return observableFromEyes(scene, samples, viewpoints, config.max_range, config,
-                            [&](const Eigen::Vector3f& point, uint32_t v) {
-                              const Eigen::Vector3f offset = point - viewpoints[v];
-                              // A level camera turned towards the sample: its depth is the
-                              // horizontal distance.
-                              const float horizontal = std::hypot(offset.x(), offset.y());
-                              return horizontal >= config.min_range &&
-                                     horizontal <= config.max_range &&
-                                     std::abs(offset.z()) <= tan_fov * horizontal;
-                            });
+  return flags(seeingEyes(scene, samples, viewpoints, config.max_range, config, false,
+                          [&](const Eigen::Vector3f& point, uint32_t v) {
+                            const Eigen::Vector3f offset = point - viewpoints[v];
+                            // A level camera turned towards the sample: its depth is the
+                            // horizontal distance.
+                            const float horizontal = std::hypot(offset.x(), offset.y());
+                            return horizontal >= config.min_range &&
+                                   horizontal <= config.max_range &&
+                                   std::abs(offset.z()) <= tan_fov * horizontal;
+                          }));
 }
 
-std::vector<uint8_t> observableFromPoses(const RayCaster& scene, const SurfaceSamples& samples,
-                                         const std::vector<Eigen::Isometry3d>& T_world_optical,
-                                         const PinholeIntrinsics& k, int width, int height,
-                                         const ObservabilityConfig& config) {
+std::vector<uint32_t> firstSeeingPoses(const RayCaster& scene, const SurfaceSamples& samples,
+                                       const std::vector<Eigen::Isometry3d>& T_world_optical,
+                                       const PinholeIntrinsics& k, int width, int height,
+                                       const ObservabilityConfig& config) {
   std::vector<Eigen::Vector3f> eyes;
   std::vector<Eigen::Isometry3f> inverses;
   for (const auto& T : T_world_optical) {
@@ -227,13 +252,13 @@ std::vector<uint8_t> observableFromPoses(const RayCaster& scene, const SurfaceSa
   const double max_ray =
       config.max_range *
       std::sqrt(1.0 + std::pow(std::max(width, height) / std::min(k.fx, k.fy), 2));
-  return observableFromEyes(
-      scene, samples, eyes, max_ray, config, [&](const Eigen::Vector3f& point, uint32_t p) {
-        const Eigen::Vector3f q = inverses[p] * point;  // in the optical frame
-        if (q.z() < config.min_range || q.z() > config.max_range) return false;
-        const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
-        return u >= -0.5 && v >= -0.5 && u <= width - 0.5 && v <= height - 0.5;
-      });
+  return seeingEyes(scene, samples, eyes, max_ray, config, true,
+                    [&](const Eigen::Vector3f& point, uint32_t p) {
+                      const Eigen::Vector3f q = inverses[p] * point;  // in the optical frame
+                      if (q.z() < config.min_range || q.z() > config.max_range) return false;
+                      const double u = k.fx * q.x() / q.z() + k.cx, v = k.fy * q.y() / q.z() + k.cy;
+                      return u >= -0.5 && v >= -0.5 && u <= width - 0.5 && v <= height - 0.5;
+                    });
 }
 
 }  // namespace polyhedral_exploration

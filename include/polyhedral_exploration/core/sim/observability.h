@@ -8,6 +8,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include <Eigen/Geometry>
@@ -55,11 +56,14 @@ std::vector<uint8_t> observableFromViewpoints(const RayCaster& scene, const Surf
                                               const std::vector<Eigen::Vector3f>& viewpoints,
                                               const ObservabilityConfig& config);
 
-// Per sample: whether the camera (intrinsics, width x height) at one of the optical-frame poses
-// sees it.
-std::vector<uint8_t> observableFromPoses(const RayCaster& scene, const SurfaceSamples& samples,
-                                         const std::vector<Eigen::Isometry3d>& T_world_optical,
-                                         const PinholeIntrinsics& intrinsics, int width, int height,
-                                         const ObservabilityConfig& config);
+// A sample no pose (viewpoint) sees.
+constexpr uint32_t kNotSeen = std::numeric_limits<uint32_t>::max();
+
+// Per sample: the index of the first of the optical-frame poses (in their order: a trajectory's
+// poses in time) from which the camera (intrinsics, width x height) sees it, or kNotSeen.
+std::vector<uint32_t> firstSeeingPoses(const RayCaster& scene, const SurfaceSamples& samples,
+                                       const std::vector<Eigen::Isometry3d>& T_world_optical,
+                                       const PinholeIntrinsics& intrinsics, int width, int height,
+                                       const ObservabilityConfig& config);
 
 }  // namespace polyhedral_exploration
