@@ -223,10 +223,11 @@ bool VoxelPlanner::lineClear(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
 void VoxelPlanner::finishPath(const std::vector<int64_t>& cells, const Eigen::Vector3d& start,
                               const Eigen::Vector3d* end, const std::vector<uint8_t>& robot,
                               PlanResult* result) const {
-  // `cells`: the robot's voxels from the start's on (`end`, the frontier voxel reached, after).
+  // `cells`: the robot's voxels from the start's on, at least that one (`end`, the frontier
+  // voxel reached, after).
   std::vector<Eigen::Vector3d> raw{start};
   for (int64_t i : cells) raw.push_back(grid_.centre(grid_.cellAt(i)));
-  std::vector<Eigen::Vector3d> path{raw[0], raw.size() > 1 ? raw[1] : raw[0]};
+  std::vector<Eigen::Vector3d> path{raw[0], raw[1]};
   if (config_.shortcut) {
     size_t anchor = 1;
     for (size_t j = 2; j < raw.size(); ++j) {

@@ -27,6 +27,12 @@ from polyhedral_exploration.msg import MapEvaluation, PolyhedralMap, RobotStatus
 from sensor_msgs.msg import PointCloud2
 
 
+def obstacle_faces(msg):
+    """A PolyhedralMap's obstacle triangles (N, 3, 3)."""
+    faces, types = map_faces(msg)
+    return faces[types == OBSTACLE]
+
+
 class EvaluateError(RuntimeError):
     pass
 
@@ -68,9 +74,11 @@ class EvaluateLiveNode(object):
         # OctoMap baseline's octomap_point_cloud_centers) a cloud of surface points.
         points_topic = p("~surface_points", "")
         if points_topic:
-            rospy.Subscriber(points_topic, PointCloud2, self._on_points, queue_size=2)
+            rospy.Subscriber(points_topic, PointCloud2, self._surface_callback(cloud_points),
+                             queue_size=2)
         else:
-            rospy.Subscriber("map", PolyhedralMap, self._on_map, queue_size=2)
+            rospy.Subscriber("map", PolyhedralMap, self._surface_callback(obstacle_faces),
+                             queue_size=2)
         rospy.Subscriber("robot/status", RobotStatus, self._on_status, queue_size=50)
         observable = self._ground_truth(p)
         try:
@@ -105,23 +113,17 @@ class EvaluateLiveNode(object):
             raise EvaluateError("%s: %s" % (path, error)) from None
         return observable
 
-    def _on_map(self, msg):
-        try:
-            faces, types = map_faces(msg)
-        except ValueError as error:
-            rospy.logerr("evaluate_live: %s; skipped", error)
-            return
-        with self.lock:
-            self.backlog.offer(msg.header.stamp.to_sec(), faces[types == OBSTACLE])
-
-    def _on_points(self, msg):
-        try:
-            points = cloud_points(msg)
-        except ValueError as error:
-            rospy.logerr("evaluate_live: %s; skipped", error)
-            return
-        with self.lock:
-            self.backlog.offer(msg.header.stamp.to_sec(), points)
+    def _surface_callback(self, surface_of):
+        """A subscriber callback that keeps `surface_of(msg)` (a bad message: one line, skipped)."""
+        def keep(msg):
+            try:
+                surface = surface_of(msg)
+            except ValueError as error:
+                rospy.logerr("evaluate_live: %s; skipped", error)
+                return
+            with self.lock:
+                self.backlog.offer(msg.header.stamp.to_sec(), surface)
+        return keep
 
     def _on_status(self, msg):
         with self.lock:
