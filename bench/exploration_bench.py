@@ -201,7 +201,8 @@ def main():
     write_results(args.results, "exploration_bench", rows,
                   "# Exploration benchmark\n\n`make bench-explore` (bench/exploration_bench.py): "
                   "explore_sim.launch on each scene with each mapper and seed, then "
-                  "observable_surface and evaluate_map. Release build; wall times from one "
+                  "observable_surface and evaluate_map (\"camera saw\": observable_surface "
+                  "--trajectory, what the run's camera saw). Release build; wall times from one "
                   "shared 2-core host (compare within a run only).\n\n" + text)
     sys.exit(0 if all(r["status"] != "failed" for r in rows) else 1)
 
