@@ -49,9 +49,13 @@ class ExplorationConfig(object):
                                       # the space right above itself unknown; without a ceiling,
                                       # only views from afar close it: docs/exploration.md);
                                       # 0: all frontiers alike
+        self.top_layer_last = True    # False: the top layer's frontiers are never goals (the
+                                      # bounds' top over walls without a ceiling)
         for key, value in overrides.items():
             if not hasattr(self, key):
                 raise ValueError("unknown exploration setting '%s'" % key)
+            if isinstance(getattr(self, key), bool) and not isinstance(value, bool):
+                raise ValueError("%s must be true or false; got %r" % (key, value))
             setattr(self, key, type(getattr(self, key))(value))
         self.validate()
 
@@ -405,13 +409,13 @@ class Explorer(object):
         return self._send(waypoints)
 
     def _nearest_frontier(self, position):
-        """The planner's nearest frontier under the top layer, else (none left there) in the
-        whole bounds."""
+        """The planner's nearest frontier under the top layer, else (none left there, and
+        top_layer_last) in the whole bounds."""
         c = self.config
         if c.layered():
             plan = self.planner.nearest_frontier(position, c.lower_bounds(),
                                                  self._blacklist_points())
-            if plan.found:
+            if plan.found or not c.top_layer_last:
                 return plan
             self.plans += 1
         return self.planner.nearest_frontier(position, c.bounds, self._blacklist_points())

@@ -169,7 +169,8 @@ def test_no_frontier_at_all_completes_after_the_turn():
 
 @pytest.mark.parametrize("overrides", [dict(bounds=(0, 0, 0, 1, 1)), dict(hysteresis=2.0),
                                        dict(time_limit_s=float("nan")), dict(max_tries=0),
-                                       dict(top_layer=-1.0), dict(no_such_setting=1.0)])
+                                       dict(top_layer=-1.0), dict(top_layer_last="false"),
+                                       dict(no_such_setting=1.0)])
 def test_bad_settings_are_refused_with_their_name(overrides):
     bounds = overrides.pop("bounds", BOUNDS)
     with pytest.raises(ValueError) as error:
@@ -207,6 +208,11 @@ def test_frontiers_in_the_top_layer_are_goals_only_when_none_is_left_under_it():
     decision = turn_and_plan(make(world, top_layer=3.0), (4.0, 4.0, 1.0))
     assert world.asked_bounds == BOUNDS
     assert np.linalg.norm(np.array(decision.path[-1][:3]) - (5, 5, 2.8)) < 1.5
+    # With top_layer_last false, the layer's frontiers are never goals.
+    world = FakeWorldInBounds([(5.0, 5.0, 2.8)])
+    decisions, _, _ = follow(make(world, top_layer=0.3, top_layer_last=False), (1.0, 1.0, 1.0))
+    assert decisions[-1].status == COMPLETE
+    assert world.asked_bounds == BOUNDS[:5] + (BOUNDS[5] - 0.3,)
 
 
 def test_a_goal_in_the_top_layer_gives_way_to_a_frontier_under_it_however_far():
