@@ -57,6 +57,7 @@ add_library(${PROJECT_NAME}_core
   src/core/hole_triangulation.cpp
   src/core/lzf.cpp
   src/core/map_io.cpp
+  src/core/keyframe_rule.cpp
   src/core/map_measures.cpp
   src/core/mapping_pipeline.cpp
   src/core/mesh_reduction.cpp

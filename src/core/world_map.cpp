@@ -4,6 +4,7 @@
 #include "polyhedral_exploration/core/block_simplification.h"
 #include "polyhedral_exploration/core/box_clipping.h"
 #include "polyhedral_exploration/core/deadline.h"
+#include "polyhedral_exploration/core/keyframe_rule.h"
 #include "polyhedral_exploration/core/observed_retyping.h"
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
@@ -522,24 +523,17 @@ bool WorldMap::standsAtKeyframe(const Eigen::Isometry3d& T_world_sensor) const {
 
 bool WorldMap::nearKeyframe(const Eigen::Isometry3d& T_world_sensor, double share,
                             std::string* why) const {
-  const Eigen::Vector3d sensor_world = T_world_sensor.translation();
-  for (size_t k = 0; k < keyframes_.size(); ++k) {
-    const double distance = (keyframes_[k].translation() - sensor_world).norm();
-    const double angle_deg =
-        Eigen::AngleAxisd(keyframes_[k].linear().transpose() * T_world_sensor.linear()).angle() *
-        180.0 / M_PI;
-    if (distance < share * config_.keyframe_distance &&
-        angle_deg < share * config_.keyframe_angle) {
-      if (why) {
-        char text[128];
-        std::snprintf(text, sizeof(text), "no new view (%.0f mm and %.1f deg from keyframe %zu)",
-                      1000 * distance, angle_deg, k);
-        *why = text;
-      }
-      return true;
-    }
+  const KeyframeNear near =
+      keyframeNear(keyframes_, T_world_sensor, share * config_.keyframe_distance,
+                   share * config_.keyframe_angle);
+  if (near.index < 0) return false;
+  if (why) {
+    char text[128];
+    std::snprintf(text, sizeof(text), "no new view (%.0f mm and %.1f deg from keyframe %d)",
+                  1000 * near.distance_m, near.angle_deg, near.index);
+    *why = text;
   }
-  return false;
+  return true;
 }
 
 double WorldMap::shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const {

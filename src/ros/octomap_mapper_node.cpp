@@ -29,6 +29,7 @@
 #include "polyhedral_exploration/SaveMap.h"
 #include "polyhedral_exploration/ScanStats.h"
 #include "polyhedral_exploration/core/atomic_file.h"
+#include "polyhedral_exploration/core/keyframe_rule.h"
 #include "polyhedral_exploration/core/octomap_insertion.h"
 #include "polyhedral_exploration/core/scan_grid.h"
 #include "polyhedral_exploration/core/stage_clock.h"
@@ -119,19 +120,13 @@ class OctomapMapper {
   bool isKeyframe(double t, const Eigen::Isometry3d& pose) const {
     if (keyframe_poses_.empty()) return true;
     if (t - last_keyframe_s_ < params_.map_period - 1e-6) return false;
-    const double max_angle = params_.shared.map.keyframe_angle * M_PI / 180.0;
-    for (const Eigen::Isometry3d& view : keyframe_poses_) {
-      const double moved = (pose.translation() - view.translation()).norm();
-      const double turned =
-          Eigen::AngleAxisd(view.rotation().transpose() * pose.rotation()).angle();
-      if (moved < params_.shared.map.keyframe_distance && turned < max_angle) return false;
-    }
-    return true;
+    return pe::keyframeNear(keyframe_poses_, pose, params_.shared.map.keyframe_distance,
+                            params_.shared.map.keyframe_angle)
+               .index < 0;
   }
 
   // The planner on the tree as it is now, and the maps the loop and the evaluation read.
   void keyframe(const std_msgs::Header& frame_header) {
-    ++keyframes_;
     planner_ = std::make_unique<pe::VoxelPlanner>(tree_, params_.planner);
     std_msgs::Header header;
     header.stamp = frame_header.stamp;
@@ -202,7 +197,7 @@ class OctomapMapper {
       response.obstacle_area_m2 = occupied_m3 / res;  // a voxel's face per occupied voxel
       response.frontier_area_m2 = frontier_m2;
       response.map_bytes = tree_.memoryUsage();
-      response.keyframes = keyframes_;
+      response.keyframes = static_cast<uint32_t>(keyframe_poses_.size());
     } catch (const std::exception& error) {
       response.success = false;
       response.message = error.what();
@@ -231,7 +226,6 @@ class OctomapMapper {
   tf2_ros::TransformListener tf_listener_;
   sensor_msgs::CameraInfoConstPtr camera_info_;
   uint32_t frames_ = 0;
-  uint32_t keyframes_ = 0;
   double last_keyframe_s_ = 0.0;
   std::vector<Eigen::Isometry3d> keyframe_poses_;  // the camera's, world frame
   double pending_build_ms_ = 0.0;
