@@ -22,7 +22,7 @@ import sys
 
 import numpy as np
 
-from polyhedral_exploration.evaluation import (camera_coverage, evaluate, read_ground_truth,
+from polyhedral_exploration.evaluation import (camera_coverage, evaluate,
                                                read_ground_truth_samples, read_map_obstacles,
                                                read_octomap_obstacles)
 from polyhedral_exploration.explore_launch import observable_surface, run_explore_sim, words
@@ -81,7 +81,8 @@ def run_scene(name, mapper, seed, out, reuse=False):
     result = json.load(open(result_path))
     map_file, read_map = MAPPERS[mapper]
     triangles, points = read_map(os.path.join(run, map_file))
-    figures = evaluate(triangles, *read_ground_truth(truth), map_points=points)
+    samples, observable = read_ground_truth_samples(truth)
+    figures = evaluate(triangles, samples[observable], samples, map_points=points)
     with open(os.path.join(run, "eval.json"), "w") as stream:
         json.dump(figures, stream, indent=1)
     live = os.path.join(run, "evaluation.json")
@@ -100,18 +101,20 @@ def run_scene(name, mapper, seed, out, reuse=False):
                 "accuracy_m": round(figures["accuracy_m"], 4), "map_faces": result["map_faces"],
                 "map_bytes": result["map_bytes"],
                 "map_file_bytes": os.path.getsize(os.path.join(run, map_file))})
-    row.update(seen_figures(scene, bounds, truth, run))
+    row.update(seen_figures(scene, bounds, observable, run, reuse))
     return row
 
 
-def seen_figures(scene, bounds, truth, run):
+def seen_figures(scene, bounds, observable, run, reuse=False):
     """What the camera saw along the run (observable_surface --trajectory on the ground truth's
-    samples): the share of the observable ones, and the simulated time and path length by which
-    it saw 0.9 of them (progress.jsonl's path length at that time)."""
+    samples, `observable` their flags; with `reuse`, a seen_surface.ply already made is read): the
+    share of the observable ones, and the simulated time and path length by which it saw 0.9 of
+    them (progress.jsonl's path length at that time)."""
     seen_path = os.path.join(run, "seen_surface.ply")
-    observable_surface(scene, bounds, None, seen_path,
-                       trajectory=os.path.join(run, "trajectory.txt"))
-    share, time_s = camera_coverage(seen_path, read_ground_truth_samples(truth)[1])
+    if not (reuse and os.path.exists(seen_path)):
+        observable_surface(scene, bounds, None, seen_path,
+                           trajectory=os.path.join(run, "trajectory.txt"))
+    share, time_s = camera_coverage(seen_path, observable)
     figures = {"seen_ratio": round(share, 3), "seen_time_to_90_s": time_s,
                "seen_path_to_90_m": None}
     if time_s is not None:

@@ -245,8 +245,8 @@ def camera_coverage(trajectory_samples, observable, share=0.9):
     if len(first) == 0:
         raise ValueError("no observable sample")
     seen = np.isfinite(first)
-    rank = int(math.ceil(share * len(first))) - 1
-    return float(np.mean(seen)), (float(first[rank]) if seen[max(rank, 0)] else None)
+    rank = max(int(math.ceil(share * len(first))) - 1, 0)
+    return float(np.mean(seen)), (float(first[rank]) if seen[rank] else None)
 
 
 # The states of heldout_eval's --points PLY.

@@ -279,5 +279,6 @@ def test_camera_coverage_is_the_share_seen_and_when_a_share_was_first_seen(tmp_p
     assert camera_coverage(path, observable) == (pytest.approx(0.9), 9.0)
     assert camera_coverage(path, observable, share=0.5) == (pytest.approx(0.9), 5.0)
     assert camera_coverage(path, observable, share=0.95)[1] is None
+    assert camera_coverage(path, observable, share=0.0)[1] == 1.0  # the first sample seen
     with pytest.raises(PlyError):
         camera_coverage(path, observable[:-1])  # not the same samples
