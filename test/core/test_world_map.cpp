@@ -517,17 +517,17 @@ TEST(KeyframeRule, AViewIsNewOnlyAwayFromEveryKeyframeByDistanceOrAngle) {
   turned.linear() = Eigen::AngleAxisd(M_PI / 2, Eigen::Vector3d::UnitZ()).toRotationMatrix();
   turned.translation() = Eigen::Vector3d(5, 0, 0);
   const std::vector<Eigen::Isometry3d> keyframes = {Eigen::Isometry3d::Identity(), turned};
-  EXPECT_EQ(pe::keyframeNear({}, turned, 0.3, 20).index, -1);
+  EXPECT_EQ(keyframeNear({}, turned, 0.3, 20).index, -1);
   Eigen::Isometry3d pose = turned;
   pose.translation().x() += 0.2;  // 0.2 m and 0 deg from the second keyframe
-  const pe::KeyframeNear near = pe::keyframeNear(keyframes, pose, 0.3, 20);
+  const KeyframeNear near = keyframeNear(keyframes, pose, 0.3, 20);
   EXPECT_EQ(near.index, 1);
   EXPECT_NEAR(near.distance_m, 0.2, 1e-12);
   EXPECT_NEAR(near.angle_deg, 0.0, 1e-9);
-  EXPECT_EQ(pe::keyframeNear(keyframes, pose, 0.15, 20).index, -1);  // far enough
+  EXPECT_EQ(keyframeNear(keyframes, pose, 0.15, 20).index, -1);  // far enough
   pose.linear() = Eigen::AngleAxisd(M_PI / 2 + 0.5, Eigen::Vector3d::UnitZ()).toRotationMatrix();
-  EXPECT_EQ(pe::keyframeNear(keyframes, pose, 0.3, 20).index, -1);  // turned 28.6 deg
-  EXPECT_EQ(pe::keyframeNear(keyframes, pose, 0.3, 30).index, 1);
+  EXPECT_EQ(keyframeNear(keyframes, pose, 0.3, 20).index, -1);  // turned 28.6 deg
+  EXPECT_EQ(keyframeNear(keyframes, pose, 0.3, 30).index, 1);
 }
 
 TEST(MappingPipeline, AViewBesideAKeyframeThatSeesPastTheMapIsUnioned) {
