@@ -78,7 +78,9 @@ add_library(${PROJECT_NAME}_core
   src/core/typed_surface_mesh.cpp
   src/core/value_check.cpp
   src/core/vertex_welding.cpp
+  src/core/view_pyramid.cpp
   src/core/world_map.cpp
+  src/core/world_map_queries.cpp
 )
 target_link_libraries(${PROJECT_NAME}_core PUBLIC Eigen3::Eigen CGAL::CGAL PNG::PNG)
 set_target_properties(${PROJECT_NAME}_core PROPERTIES POSITION_INDEPENDENT_CODE ON)
@@ -210,6 +212,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_box_clipping.cpp
     test/core/test_triangle_crossing.cpp
     test/core/test_vertex_welding.cpp
+    test/core/test_view_pyramid.cpp
     test/core/test_block_grid.cpp
     test/core/test_world_map.cpp
     test/core/test_world_map_io.cpp

@@ -44,7 +44,7 @@ keyframe_news_fraction: 0.05  # ... or when this share of its depth points lies 
 union_retries: 5              # retries of a failed union with a perturbed scan
 max_coordinate: 10000.0       # metres: scans and poses farther from the world origin are refused
 integration_timeout: 10.0     # seconds: a frame's integration running longer is abandoned (0: no limit)
-sensor_clearance: 0.0         # metres: frames whose sensor is nearer an observed obstacle are not unioned
+sensor_clearance: 0.0         # metres: frames that see an observed obstacle nearer than this are not unioned
 
 # Planner (thesis -t)
 use_tetra_planner: true       # plan from the camera to the nearest reachable frontier each frame

@@ -7,6 +7,7 @@
 
 #include "polyhedral_exploration/core/deadline.h"
 #include "polyhedral_exploration/core/rigid_pose.h"
+#include "polyhedral_exploration/core/view_pyramid.h"
 
 namespace polyhedral_exploration {
 namespace {
@@ -73,20 +74,6 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
     report.status = "ok: " + known_view;
     return report;
   }
-  if (map_config.sensor_clearance > 0.0 && !map_.empty()) {
-    const double clearance =
-        map_.obstacleDistance(T_world_camera.translation(), map_config.sensor_clearance);
-    if (clearance < map_config.sensor_clearance) {
-      char near[160];
-      std::snprintf(near, sizeof(near),
-                    "ok: not unioned, the sensor is %.2f m from an obstacle (sensor_clearance "
-                    "%.2f m)",
-                    clearance, map_config.sensor_clearance);
-      report.ok = true;
-      report.status = near;
-      return report;
-    }
-  }
   const DepthImage& image = depth();
   if (image.width < 2 || image.height < 2 || image.width > kMaxDepthImageSide ||
       image.height > kMaxDepthImageSide ||
@@ -95,6 +82,21 @@ FrameReport MappingPipeline::processUntimed(const DepthSource& depth,
                     "x" + std::to_string(image.height) + ", " +
                     std::to_string(image.depth_m.size()) + " values)";
     return report;
+  }
+  if (map_config.sensor_clearance > 0.0 && !map_.empty()) {
+    const double clearance = map_.obstacleDistanceInView(
+        T_world_camera, ViewPyramid(intrinsics, image.width, image.height),
+        map_config.sensor_clearance);
+    if (clearance < map_config.sensor_clearance) {
+      char near[160];
+      std::snprintf(near, sizeof(near),
+                    "ok: not unioned, the sensor sees an obstacle %.2f m away (sensor_clearance "
+                    "%.2f m)",
+                    clearance, map_config.sensor_clearance);
+      report.ok = true;
+      report.status = near;
+      return report;
+    }
   }
   // The news test, the scan and the union together: integrate() keeps its own budget too.
   const ScopedDeadline deadline(map_config.integration_timeout, "integration_timeout");

@@ -82,10 +82,7 @@ double pathLength(const std::vector<Eigen::Vector3d>& path) {
 }  // namespace
 
 void PlannerConfig::validate() const {
-  requireInRange("robot_radius", robot_radius, closedRange(0.0, 5.0), "m");
-  requireInRange("min_frontier_area", min_frontier_area, closedRange(0.0, 100.0), "m^2");
-  requireInRange("min_goal_distance", min_goal_distance, closedRange(0.0, 1000.0), "m");
-  requireInRange("blacklist_radius", blacklist_radius, closedRange(0.0, 100.0), "m");
+  validateGoalRules(robot_radius, min_frontier_area, min_goal_distance, blacklist_radius);
   requireInRange("frontier_offset", frontier_offset, Range{0.0, 1.0, true, true}, "m");
   requireInRange("sample_spacing", sample_spacing, closedRange(0.05, 10.0), "m");
 }

@@ -13,10 +13,7 @@
 namespace polyhedral_exploration {
 
 void VoxelPlannerConfig::validate() const {
-  requireInRange("robot_radius", robot_radius, closedRange(0.0, 5.0), "m");
-  requireInRange("min_frontier_area", min_frontier_area, closedRange(0.0, 100.0), "m^2");
-  requireInRange("min_goal_distance", min_goal_distance, closedRange(0.0, 1000.0), "m");
-  requireInRange("blacklist_radius", blacklist_radius, closedRange(0.0, 100.0), "m");
+  validateGoalRules(robot_radius, min_frontier_area, min_goal_distance, blacklist_radius);
   requireInRange("cluster_radius", cluster_radius, aboveRange(0.0, 100.0), "m");
   requireInRange("reach_distance", reach_distance, closedRange(0.0, 100.0), "m");
 }

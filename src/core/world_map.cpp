@@ -4,7 +4,6 @@
 #include "polyhedral_exploration/core/block_simplification.h"
 #include "polyhedral_exploration/core/box_clipping.h"
 #include "polyhedral_exploration/core/deadline.h"
-#include "polyhedral_exploration/core/keyframe_rule.h"
 #include "polyhedral_exploration/core/observed_retyping.h"
 #include "polyhedral_exploration/core/rounding_repair.h"
 #include "polyhedral_exploration/core/stage_clock.h"
@@ -179,29 +178,6 @@ struct WorldMap::BlockIndex {
     return !near || (sample.observed && isFrontier(faceTypeOf(*mesh, nearest.second)));
   }
 };
-
-double WorldMap::obstacleDistance(const Eigen::Vector3d& p, double within) const {
-  const BlockGrid grid = this->grid();
-  const BlockKey lo = grid.keyOf(p.x() - within, p.y() - within, p.z() - within),
-                 hi = grid.keyOf(p.x() + within, p.y() + within, p.z() + within);
-  const Kernel::Point_3 point(p.x(), p.y(), p.z());
-  double best_squared = within * within;
-  for (const auto& [key, block] : blocks_) {
-    if (key.x < lo.x || key.x > hi.x || key.y < lo.y || key.y > hi.y || key.z < lo.z ||
-        key.z > hi.z) {
-      continue;
-    }
-    for (const auto f : block.faces()) {
-      if (faceTypeOf(block, f) != FaceType::kObstacle) continue;
-      const auto h = block.halfedge(f);
-      const Kernel::Triangle_3 triangle(block.point(block.source(h)), block.point(block.target(h)),
-                                        block.point(block.target(block.next(h))));
-      best_squared =
-          std::min(best_squared, CGAL::to_double(CGAL::squared_distance(point, triangle)));
-    }
-  }
-  return std::sqrt(best_squared);
-}
 
 const WorldMap::BlockIndex& WorldMap::indexOf(const BlockKey& key) const {
   auto& index = indices_[key];
@@ -513,29 +489,6 @@ int WorldMap::weldBlocks() {
   return report.welded_clusters;
 }
 
-bool WorldMap::isNewView(const Eigen::Isometry3d& T_world_sensor, std::string* why) const {
-  return !nearKeyframe(T_world_sensor, 1.0, why);
-}
-
-bool WorldMap::standsAtKeyframe(const Eigen::Isometry3d& T_world_sensor) const {
-  return nearKeyframe(T_world_sensor, kStandingStillShare, nullptr);
-}
-
-bool WorldMap::nearKeyframe(const Eigen::Isometry3d& T_world_sensor, double share,
-                            std::string* why) const {
-  const KeyframeNear near =
-      keyframeNear(keyframes_, T_world_sensor, share * config_.keyframe_distance,
-                   share * config_.keyframe_angle);
-  if (near.index < 0) return false;
-  if (why) {
-    char text[128];
-    std::snprintf(text, sizeof(text), "no new view (%.0f mm and %.1f deg from keyframe %d)",
-                  1000 * near.distance_m, near.angle_deg, near.index);
-    *why = text;
-  }
-  return true;
-}
-
 double WorldMap::shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& points_world) const {
   if (points_world.empty()) return 0.0;
   const ScopedDeadline deadline(config_.integration_timeout, "integration_timeout");
@@ -557,52 +510,6 @@ double WorldMap::shareOutsideFreeSpace(const std::vector<Eigen::Vector3d>& point
     }
   }
   return static_cast<double>(outside) / static_cast<double>(points_world.size());
-}
-
-MapStats WorldMap::size() const {
-  MapStats stats;
-  stats.blocks = static_cast<int>(blocks_.size());
-  for (const auto& entry : blocks_) {
-    stats.faces += static_cast<int>(entry.second.number_of_faces());
-    stats.vertices += static_cast<int>(entry.second.number_of_vertices());
-    stats.bytes += memoryBytes(entry.second);
-  }
-  return stats;
-}
-
-MapStats WorldMap::stats() const {
-  MapStats stats;
-  stats.blocks = static_cast<int>(blocks_.size());
-  for (const auto& entry : blocks_) {
-    const SurfaceMesh& mesh = entry.second;
-    stats.faces += static_cast<int>(mesh.number_of_faces());
-    stats.vertices += static_cast<int>(mesh.number_of_vertices());
-    stats.bytes += memoryBytes(mesh);
-    stats.volume_m3 += PMP::volume(mesh);
-    for (Face f : mesh.faces()) {
-      const FaceType type = faceTypeOf(mesh, f);
-      const double area = PMP::face_area(f, mesh);
-      if (type == FaceType::kObstacle) stats.obstacle_area_m2 += area;
-      if (isFrontier(type)) stats.frontier_area_m2 += area;
-    }
-  }
-  return stats;
-}
-
-Polyhedron WorldMap::surface() const {
-  Polyhedron result;
-  for (const auto& entry : blocks_) {
-    const Polyhedron block = toPolyhedron(entry.second);
-    const int offset = result.vertexCount();
-    result.vertices.insert(result.vertices.end(), block.vertices.begin(), block.vertices.end());
-    for (int f = 0; f < block.faceCount(); ++f) {
-      if (!isSurfaceOrFrontier(block.face_types[f])) continue;
-      const auto& face = block.faces[f];
-      result.faces.push_back({face[0] + offset, face[1] + offset, face[2] + offset});
-      result.face_types.push_back(block.face_types[f]);
-    }
-  }
-  return result;
 }
 
 }  // namespace polyhedral_exploration

@@ -50,7 +50,7 @@ const MapSwitch kMapSwitches[] = {
     {"integration-timeout", &WorldMapConfig::integration_timeout,
      "a frame's integration still running after this many seconds is abandoned; 0 = no limit"},
     {"sensor-clearance", &WorldMapConfig::sensor_clearance,
-     "a frame whose sensor lies nearer than this (metres) to an observed obstacle is not "
+     "a frame that sees an observed obstacle nearer than this (metres) to its sensor is not "
      "unioned; 0 = every frame"},
     {"union-retries", nullptr, "retries of a failed union with a slightly shrunk scan"},
 };

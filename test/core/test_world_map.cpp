@@ -610,8 +610,9 @@ TEST(WorldMap, ObstacleDistanceIsTheDistanceToTheNearestObservedFace) {
   EXPECT_EQ(WorldMap().obstacleDistance({0.5, 0.5, 0.5}, 1.0), 1.0) << "an empty map";
 }
 
-// A frame from nearer than sensor_clearance to an observed obstacle is not unioned (its missing
-// data may hide a surface the sensor is too near to see); the same frame from farther is.
+// A frame that sees an observed obstacle nearer than sensor_clearance is not unioned (its missing
+// data may hide a surface the sensor is too near to see); from farther, or with the obstacle
+// behind the sensor, it is.
 TEST(MappingPipeline, AFrameFromBesideAnObstacleIsNotUnioned) {
   RoomScans room;
   room.scene.room = {{-3.0, -1.5, -2.0}, {1.5, 1.5, 2.0}};
@@ -635,6 +636,9 @@ TEST(MappingPipeline, AFrameFromBesideAnObstacleIsNotUnioned) {
   EXPECT_EQ(pipeline.map().size().faces, faces);
   const FrameReport far = pipeline.process(frame(T_turned), room.intrinsics, T_turned);
   EXPECT_TRUE(far.ok && far.scanned) << far.status;
+  const Eigen::Isometry3d T_back = testing::lookAlongX(T_near.translation(), M_PI);
+  const FrameReport back = pipeline.process(frame(T_back), room.intrinsics, T_back);
+  EXPECT_TRUE(back.ok && back.scanned) << "the wall 0.4 m behind the sensor: " << back.status;
 }
 
 // The bar is no failed union at all; today none of these 100 scans is rejected, but at times one

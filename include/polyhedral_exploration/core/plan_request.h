@@ -11,6 +11,7 @@
 #include <Eigen/Geometry>
 
 #include "polyhedral_exploration/core/face_type.h"
+#include "polyhedral_exploration/core/value_check.h"
 
 namespace polyhedral_exploration {
 
@@ -34,6 +35,16 @@ struct PlanRequest {
   // follows). 0: the thesis's clearance from observed obstacles alone.
   double frontier_clearance = 0.0;
 };
+
+// The ranges of the goal rules both planners' configs share (PlannerConfig, VoxelPlannerConfig):
+// throws std::invalid_argument naming the first parameter out of range.
+inline void validateGoalRules(double robot_radius, double min_frontier_area,
+                              double min_goal_distance, double blacklist_radius) {
+  requireInRange("robot_radius", robot_radius, closedRange(0.0, 5.0), "m");
+  requireInRange("min_frontier_area", min_frontier_area, closedRange(0.0, 100.0), "m^2");
+  requireInRange("min_goal_distance", min_goal_distance, closedRange(0.0, 1000.0), "m");
+  requireInRange("blacklist_radius", blacklist_radius, closedRange(0.0, 100.0), "m");
+}
 
 // Each plan (milliseconds).
 struct PlanTimes {

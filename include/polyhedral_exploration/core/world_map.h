@@ -41,6 +41,7 @@
 #include "polyhedral_exploration/core/polyhedron.h"
 #include "polyhedral_exploration/core/rigid_pose.h"
 #include "polyhedral_exploration/core/typed_surface_mesh.h"
+#include "polyhedral_exploration/core/view_pyramid.h"
 
 namespace polyhedral_exploration {
 
@@ -147,11 +148,12 @@ struct WorldMapConfig {
   // left exactly as it was, and the frame reported as such; 0: no limit. Far above a keyframe's
   // cost (docs/map.md), it only stops work that would otherwise hang the mapper.
   double integration_timeout = 10.0;
-  // Metres: a frame whose sensor lies nearer than this to an observed obstacle of the map is not
-  // unioned. A Kinect sees nothing nearer than its minimum range (0.5 m) and nothing edge-on, and
-  // the scan re-projects what it misses to the frontier distance: from a doorway, beside the wall
-  // it passes, that claims free space through the wall, which no later view takes back (the map's
-  // free space only grows). 0 (default): every frame.
+  // Metres: a frame whose view holds an observed obstacle of the map nearer than this to its
+  // sensor is not unioned. A Kinect sees nothing nearer than its minimum range (0.5 m) and nothing
+  // edge-on, and the scan re-projects what it misses to the frontier distance: from a doorway, the
+  // wall it passes claims free space through the wall, which no later view takes back (the map's
+  // free space only grows). Obstacles outside the view hide nothing from it. 0 (default): every
+  // frame.
   double sensor_clearance = 0.0;
   // Evaluation: measure how far each re-simplification after a union moved the observed surface
   // (IntegrationReport::simplification_*; build_map --measure-simplification). Slow (on the shipped
@@ -263,6 +265,10 @@ class WorldMap {
   // Metres from p to the nearest observed obstacle face of the map, if nearer than `within`;
   // otherwise `within`.
   double obstacleDistance(const Eigen::Vector3d& p, double within) const;
+  // Metres from the camera's optical centre to the nearest point of an observed obstacle face that
+  // lies inside its view pyramid (camera optical frame), if nearer than `within`; else `within`.
+  double obstacleDistanceInView(const Eigen::Isometry3d& T_world_camera, const ViewPyramid& view,
+                                double within) const;
 
   // Counts and memory only (cheap: no areas or volume).
   MapStats size() const;
@@ -307,6 +313,11 @@ class WorldMap {
   bool nearKeyframe(const Eigen::Isometry3d& T_world_sensor, double share, std::string* why) const;
   struct BlockIndex;  // AABB tree and inside test of a block, built when first needed
   const BlockIndex& indexOf(const BlockKey& key) const;
+  // The least of `within` and distance(a, b, c) over the obstacle faces (corners a, b, c) of the
+  // blocks within `within` of p.
+  template <typename TriangleDistance>
+  double nearestObstacle(const Eigen::Vector3d& p, double within,
+                         const TriangleDistance& distance) const;
   // Stores `block` as block `key`, in canonical form (rebuilt from its vertex and face lists, as
   // the loader does), so that a saved and loaded map continues exactly as one that never stopped.
   void storeBlock(const BlockKey& key, const SurfaceMesh& block);
