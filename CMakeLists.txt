@@ -215,6 +215,7 @@ if(CATKIN_ENABLE_TESTING)
     test/core/test_view_pyramid.cpp
     test/core/test_block_grid.cpp
     test/core/test_world_map.cpp
+    test/core/test_mapping_pipeline.cpp
     test/core/test_world_map_io.cpp
     test/core/test_world_map_tum.cpp
     test/core/test_path_planner.cpp

@@ -1,5 +1,8 @@
 #include "polyhedral_exploration/core/view_pyramid.h"
 
+#include <CGAL/Simple_cartesian.h>
+#include <CGAL/squared_distance_3.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -8,33 +11,9 @@
 namespace polyhedral_exploration {
 namespace {
 
-// Squared distance from the origin to triangle (a, b, c): the closest point by the triangle's
-// Voronoi regions (Ericson, Real-Time Collision Detection, 5.1.5).
-double squaredDistanceFromOrigin(const Eigen::Vector3d& a, const Eigen::Vector3d& b,
-                                 const Eigen::Vector3d& c) {
-  const Eigen::Vector3d ab = b - a, ac = c - a, ap = -a;
-  const double d1 = ab.dot(ap), d2 = ac.dot(ap);
-  if (d1 <= 0.0 && d2 <= 0.0) return a.squaredNorm();
-  const Eigen::Vector3d bp = -b;
-  const double d3 = ab.dot(bp), d4 = ac.dot(bp);
-  if (d3 >= 0.0 && d4 <= d3) return b.squaredNorm();
-  const double vc = d1 * d4 - d3 * d2;
-  if (vc <= 0.0 && d1 >= 0.0 && d3 <= 0.0) return (a + d1 / (d1 - d3) * ab).squaredNorm();
-  const Eigen::Vector3d cp = -c;
-  const double d5 = ab.dot(cp), d6 = ac.dot(cp);
-  if (d6 >= 0.0 && d5 <= d6) return c.squaredNorm();
-  const double vb = d5 * d2 - d1 * d6;
-  if (vb <= 0.0 && d2 >= 0.0 && d6 <= 0.0) return (a + d2 / (d2 - d6) * ac).squaredNorm();
-  const double va = d3 * d6 - d5 * d4;
-  if (va <= 0.0 && d4 - d3 >= 0.0 && d5 - d6 >= 0.0) {
-    return (b + (d4 - d3) / ((d4 - d3) + (d5 - d6)) * (c - b)).squaredNorm();
-  }
-  const double denominator = va + vb + vc;
-  if (!(denominator > 0.0)) {  // a degenerate triangle: its nearest edge
-    return std::min({a.squaredNorm(), b.squaredNorm(), c.squaredNorm()});
-  }
-  return (a + ab * (vb / denominator) + ac * (vc / denominator)).squaredNorm();
-}
+using Kernel = CGAL::Simple_cartesian<double>;
+
+Kernel::Point_3 point(const Eigen::Vector3d& p) { return Kernel::Point_3(p.x(), p.y(), p.z()); }
 
 }  // namespace
 
@@ -65,12 +44,14 @@ double ViewPyramid::distanceTo(const Eigen::Vector3d& a, const Eigen::Vector3d& 
     polygon.swap(clipped);
     if (polygon.empty()) return std::numeric_limits<double>::infinity();
   }
+  // Clipped to a point or a segment (a triangle touching a plane), it is a degenerate triangle.
+  while (polygon.size() < 3) polygon.push_back(polygon.back());
+  const Kernel::Point_3 origin(0.0, 0.0, 0.0);
   double best = std::numeric_limits<double>::infinity();
   for (size_t i = 1; i + 1 < polygon.size(); ++i) {
-    best = std::min(best, squaredDistanceFromOrigin(polygon[0], polygon[i], polygon[i + 1]));
-  }
-  for (const Eigen::Vector3d& p : polygon) {  // clipped to a point or a segment: its ends
-    if (polygon.size() < 3) best = std::min(best, p.squaredNorm());
+    best = std::min(best, CGAL::squared_distance(
+                              origin, Kernel::Triangle_3(point(polygon[0]), point(polygon[i]),
+                                                         point(polygon[i + 1]))));
   }
   return std::sqrt(best);
 }
